@@ -1,0 +1,29 @@
+"""coach_model: vertical dynamics and ride comfort of a railway passenger coach.
+
+Lumped (rigid) and finite-element (Euler-Bernoulli beam with rotary inertia) car body on two
+bogies and four axles, after E. Aba's 1994 doctoral thesis (Istanbul Technical University). See
+the README for the conventions, which :mod:`coach_model.parameters` states once.
+"""
+
+from . import presets
+from .design import BendingCheck, check_first_bending
+from .errors import CoachModelError, ParameterError
+from .modal import DampedModes, UndampedModes, damped_modes, undamped_modes
+from .model import CoachModel, build_model
+from .parameters import PARAMETER_INFO, CoachParameters
+
+__all__ = [
+    "PARAMETER_INFO",
+    "BendingCheck",
+    "CoachModel",
+    "CoachModelError",
+    "CoachParameters",
+    "DampedModes",
+    "ParameterError",
+    "UndampedModes",
+    "build_model",
+    "check_first_bending",
+    "damped_modes",
+    "presets",
+    "undamped_modes",
+]

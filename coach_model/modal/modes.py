@@ -1,0 +1,283 @@
+"""Undamped and damped modal analysis of an assembled coach model.
+
+Undamped: the generalised symmetric eigenproblem ``K phi = omega^2 M phi`` (scipy.linalg.eigh),
+shapes normalised to unit modal mass (``phi^T M phi = 1``), frequencies ascending.
+
+Damped: the first-order form with state ``q = [z, z']``,
+
+    q' = A q,   A = [[0, I], [-M^-1 K, -M^-1 C]],
+
+whose 2n complex eigenvalues ``lambda`` come in conjugate pairs for underdamped modes. For each
+eigenvalue, the natural frequency is ``|lambda|``, the damped frequency ``|Im lambda|`` and the
+damping ratio ``-Re lambda / |lambda|`` (the MATLAB ``damp`` convention; exact for a single-DOF
+oscillator). Damping need not be proportional: the complex modes are those of the full ``A``.
+A *mode* below is one eigenvalue of each conjugate pair (the one with positive imaginary part),
+plus every real (overdamped) eigenvalue on its own. Damped modes take the name of the undamped
+mode they resemble most (largest mass-weighted modal assurance criterion).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+from numpy.typing import ArrayLike, NDArray
+
+from ..model.assembly import CoachModel
+from .classify import energy_fractions, mode_labels
+
+__all__ = ["DampedModes", "UndampedModes", "damped_modes", "undamped_modes"]
+
+TWO_PI = 2.0 * np.pi
+
+
+def _first_bending(labels: tuple[str, ...]) -> int | None:
+    for i, label in enumerate(labels):
+        if label == "first body bending":
+            return i
+    return None
+
+
+@dataclass(frozen=True, eq=False)
+class UndampedModes:
+    """Natural modes of the undamped coach.
+
+    Attributes
+    ----------
+    model : CoachModel
+        The model analysed.
+    angular_frequencies : ndarray, shape (n,)
+        Natural angular frequencies, ascending [rad/s].
+    shapes : ndarray, shape (n, n)
+        Mode shapes as columns, ``shapes.T @ M @ shapes = I`` [DOF units per sqrt(kg)]; the
+        sign is fixed so that each shape's largest component is positive.
+    """
+
+    model: CoachModel
+    angular_frequencies: NDArray[np.float64] = field(repr=False)
+    shapes: NDArray[np.float64] = field(repr=False)
+
+    @property
+    def frequencies_hz(self) -> NDArray[np.float64]:
+        """Natural frequencies, ascending [Hz]."""
+        return self.angular_frequencies / TWO_PI
+
+    @cached_property
+    def labels(self) -> tuple[str, ...]:
+        """A name for each mode (see :mod:`coach_model.modal.classify`)."""
+        return mode_labels(self.model, self.shapes)
+
+    @cached_property
+    def energy_fractions(self) -> dict[str, NDArray[np.float64]]:
+        """Kinetic energy share of body, bogies, axles and seat, per mode [-]."""
+        return energy_fractions(self.model, self.shapes)
+
+    @property
+    def first_bending_index(self) -> int | None:
+        """Index of the first vertical body bending mode, or None (lumped body)."""
+        return _first_bending(self.labels)
+
+    @property
+    def first_bending_frequency_hz(self) -> float | None:
+        """Natural frequency of the first vertical body bending mode [Hz], or None."""
+        i = self.first_bending_index
+        return None if i is None else float(self.frequencies_hz[i])
+
+    def body_shapes(self, x: ArrayLike) -> NDArray[np.float64]:
+        """The body's vertical displacement in each mode at positions ``x``.
+
+        Parameters
+        ----------
+        x : array_like
+            Positions from the body's leading end, 0 <= x <= body_length [m].
+
+        Returns
+        -------
+        ndarray, shape (len(x), n_modes)
+            Body displacement per unit modal coordinate [m / sqrt(kg)].
+        """
+        return self.model.body_displacement_matrix(x) @ self.shapes
+
+
+@dataclass(frozen=True, eq=False)
+class DampedModes:
+    """Complex modes of the damped coach in first-order form.
+
+    Attributes
+    ----------
+    model : CoachModel
+        The model analysed.
+    eigenvalues : ndarray of complex, shape (2n,)
+        All eigenvalues of the state matrix, by ascending ``|lambda|``, the positive-imaginary
+        member of a pair first [1/s].
+    state_shapes : ndarray of complex, shape (2n, 2n)
+        Right eigenvectors of the state matrix as columns, in the order of ``eigenvalues``;
+        the upper half is the displacement, the lower the velocity.
+    mode_indices : ndarray of int
+        Which eigenvalues are reported as modes (one per conjugate pair, every real one).
+    """
+
+    model: CoachModel
+    eigenvalues: NDArray[np.complex128] = field(repr=False)
+    state_shapes: NDArray[np.complex128] = field(repr=False)
+    mode_indices: NDArray[np.intp] = field(repr=False)
+
+    @property
+    def poles(self) -> NDArray[np.complex128]:
+        """The eigenvalues reported as modes [1/s]."""
+        return self.eigenvalues[self.mode_indices]
+
+    @property
+    def natural_frequencies_hz(self) -> NDArray[np.float64]:
+        """Natural frequencies ``|lambda| / 2 pi`` of the modes, ascending [Hz]."""
+        return np.abs(self.poles) / TWO_PI
+
+    @property
+    def damped_frequencies_hz(self) -> NDArray[np.float64]:
+        """Damped frequencies ``|Im lambda| / 2 pi`` of the modes [Hz] (0 when overdamped)."""
+        return np.abs(self.poles.imag) / TWO_PI
+
+    @property
+    def damping_ratios(self) -> NDArray[np.float64]:
+        """Damping ratios ``-Re lambda / |lambda|`` of the modes [-]."""
+        poles = self.poles
+        return -poles.real / np.abs(poles)
+
+    @property
+    def shapes(self) -> NDArray[np.complex128]:
+        """Complex displacement shapes of the modes as columns, shape (n, n_modes)."""
+        n = self.model.n_dof
+        return self.state_shapes[:n, self.mode_indices]
+
+    @cached_property
+    def left_shapes(self) -> NDArray[np.complex128]:
+        """Left eigenvectors as rows: ``left_shapes @ state_shapes = I``, shape (2n, 2n)."""
+        return np.linalg.inv(self.state_shapes)
+
+    @cached_property
+    def undamped(self) -> UndampedModes:
+        """The undamped modes of the same model (used to name the damped ones)."""
+        return undamped_modes(self.model)
+
+    @cached_property
+    def labels(self) -> tuple[str, ...]:
+        """Name of each mode: that of the undamped mode it pairs with by mass-weighted MAC."""
+        phi = self.undamped.shapes
+        psi = self.shapes
+        M = self.model.M
+        cross = np.abs(phi.T @ M @ psi) ** 2
+        norms = np.real(np.einsum("im,ij,jm->m", psi.conj(), M, psi))
+        mac = cross / norms[None, :]  # phi is mass-normalised
+        names = self.undamped.labels
+        # One-to-one pairing, so that a degenerate pair (four axles hopping at one frequency)
+        # keeps four different names.
+        rows, cols = scipy.optimize.linear_sum_assignment(mac, maximize=True)
+        best = np.argmax(mac, axis=0)
+        best[cols] = rows
+        return tuple(names[i] for i in best)
+
+    @property
+    def first_bending_index(self) -> int | None:
+        """Index (among the modes) of the first vertical body bending mode, or None."""
+        return _first_bending(self.labels)
+
+    @property
+    def first_bending_frequency_hz(self) -> float | None:
+        """Natural frequency of the first vertical body bending mode [Hz], or None."""
+        i = self.first_bending_index
+        return None if i is None else float(self.natural_frequencies_hz[i])
+
+    def body_shapes(self, x: ArrayLike) -> NDArray[np.complex128]:
+        """The body's complex vertical displacement in each mode at positions ``x``.
+
+        Parameters
+        ----------
+        x : array_like
+            Positions from the body's leading end, 0 <= x <= body_length [m].
+
+        Returns
+        -------
+        ndarray of complex, shape (len(x), n_modes)
+        """
+        return self.model.body_displacement_matrix(x) @ self.shapes
+
+
+def undamped_modes(model: CoachModel) -> UndampedModes:
+    """Natural frequencies and mass-normalised mode shapes of the undamped coach.
+
+    Parameters
+    ----------
+    model : CoachModel
+        From :func:`coach_model.build_model`.
+
+    Returns
+    -------
+    UndampedModes
+
+    Examples
+    --------
+    >>> from coach_model import build_model, presets, undamped_modes
+    >>> modes = undamped_modes(build_model(presets.modern_coach()))
+    >>> modes.labels[0]
+    'body bounce'
+    """
+    eigenvalues, shapes = scipy.linalg.eigh(model.K, model.M, check_finite=False)
+    if eigenvalues[0] <= 0.0:
+        raise np.linalg.LinAlgError(
+            f"the stiffness matrix is not positive definite (eigenvalue {eigenvalues[0]:.3g})")
+    rows = np.argmax(np.abs(shapes), axis=0)
+    shapes *= np.sign(shapes[rows, np.arange(shapes.shape[1])])
+    omega = np.sqrt(eigenvalues)
+    for array in (omega, shapes):
+        array.setflags(write=False)
+    return UndampedModes(model=model, angular_frequencies=omega, shapes=shapes)
+
+
+def state_matrix(model: CoachModel) -> NDArray[np.float64]:
+    """First-order state matrix ``A`` of ``q' = A q`` with ``q = [z, z']``.
+
+    Parameters
+    ----------
+    model : CoachModel
+
+    Returns
+    -------
+    ndarray, shape (2n, 2n)
+    """
+    n = model.n_dof
+    factor = scipy.linalg.cho_factor(model.M, check_finite=False)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -scipy.linalg.cho_solve(factor, model.K, check_finite=False)
+    A[n:, n:] = -scipy.linalg.cho_solve(factor, model.C, check_finite=False)
+    return A
+
+
+def damped_modes(model: CoachModel) -> DampedModes:
+    """Complex eigenvalues and modes of the damped coach (first-order form).
+
+    Parameters
+    ----------
+    model : CoachModel
+        From :func:`coach_model.build_model`. Damping need not be proportional.
+
+    Returns
+    -------
+    DampedModes
+    """
+    eigenvalues, vectors = np.linalg.eig(state_matrix(model))
+    magnitude = np.abs(eigenvalues)
+    order = np.lexsort((-eigenvalues.imag, magnitude))
+    eigenvalues = eigenvalues[order]
+    vectors = vectors[:, order]
+    scale = np.maximum(magnitude[order], np.finfo(float).tiny)
+    real = np.abs(eigenvalues.imag) <= 1e-10 * scale
+    eigenvalues[real] = eigenvalues[real].real
+    modes = np.flatnonzero(real | (eigenvalues.imag > 0))
+    for array in (eigenvalues, vectors, modes):
+        array.setflags(write=False)
+    return DampedModes(model=model, eigenvalues=eigenvalues, state_shapes=vectors,
+                       mode_indices=modes)

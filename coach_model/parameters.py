@@ -1,0 +1,358 @@
+"""The coach's parameters: one validated, immutable source of truth, read from and written to JSON.
+
+Conventions (kept throughout the package)
+-----------------------------------------
+- SI units everywhere.
+- Vertical displacements are positive upward.
+- Positions along the car body are measured from its leading end (x = 0) to its trailing end
+  (x = L, ``body_length``). The bogie pivots stand at ``L/2 -+ bogie_spacing/2``; the leading
+  (front) bogie is bogie 1, its leading axle is axle 1.
+- Angles (body, bogie pitch and the beam's nodal slopes) are ``dw/dx`` with ``x`` as above: a
+  positive pitch raises the trailing end and lowers the leading end.
+- Springs and dampers are the totals acting at one point of the vertical plane (both sides of the
+  coach together, the thesis's ``2 k1``, ``2 c1``): secondary per bogie, primary and contact per
+  axle.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import ParameterError
+
+__all__ = ["PARAMETER_INFO", "CoachParameters"]
+
+_REQUIRED = object()
+
+
+def _spec(unit: str, meaning: str, default: Any = _REQUIRED, *, minimum: float = 0.0,
+          strict: bool = True, nullable: bool = False) -> Any:
+    """A dataclass field carrying the unit, the meaning and the lower bound of a parameter."""
+    metadata = {"unit": unit, "meaning": meaning, "minimum": minimum, "strict": strict,
+                "nullable": nullable}
+    if default is _REQUIRED:
+        return field(metadata=metadata)
+    return field(default=default, metadata=metadata)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CoachParameters:
+    """Physical parameters of a passenger coach in the vertical plane.
+
+    All arguments are keyword-only, in SI units, and validated on construction: an unknown key,
+    a missing required key, a wrong type, a non-finite or out-of-range value raises
+    :class:`coach_model.errors.ParameterError` naming the key, the value and the allowed range.
+    The object is immutable; use :meth:`replace` to derive a variant (a parameter study).
+
+    Parameters
+    ----------
+    body_mass : float
+        Car body mass, total [kg]. > 0.
+    body_length : float
+        Car body length [m]. > 0.
+    body_bending_stiffness : float
+        Bending stiffness EI of the equivalent uniform beam [N m^2]. > 0.
+    body_pitch_inertia : float or None
+        Pitch inertia of the rigid body about its centre, without crosswind added mass
+        [kg m^2]. > 0. Default ``None``: that of the uniform Rayleigh beam the flexible model
+        uses, ``body_mass L^2 / 12 + rho_I L`` (``body_mass L^2 / 12`` when the section rotary
+        inertia rho_I is zero). The lumped model adds the crosswind's ``m_a L^3 / 12``. The beam
+        model is uniform and always uses the uniform value; an explicit value here affects the
+        lumped model only.
+    body_section_rotary_inertia : float
+        Rotary inertia of the cross-section per unit length, the Rayleigh-beam term rho_I
+        [kg m]. >= 0, default 0.
+    body_damping_alpha : float
+        Mass-proportional internal damping coefficient of the body, C_body = alpha M_body +
+        beta K_body [1/s]. >= 0, default 0.
+    body_damping_beta : float
+        Stiffness-proportional internal damping coefficient of the body [s]. >= 0, default 0.
+    bogie_spacing : float
+        Distance between the two bogie pivots, centred on the body [m]. > 0; the bogies and
+        their axles must lie within the body: ``wheelbase < bogie_spacing`` and
+        ``bogie_spacing + wheelbase <= body_length``.
+    bogie_mass : float
+        Mass of one bogie frame [kg]. > 0.
+    bogie_pitch_inertia : float
+        Pitch inertia of one bogie frame about its centre [kg m^2]. > 0.
+    wheelbase : float
+        Axle spacing within a bogie [m]. > 0.
+    secondary_stiffness : float
+        Secondary suspension stiffness per bogie, body to bogie frame centre [N/m]. > 0.
+    secondary_damping : float
+        Secondary suspension viscous damping per bogie [N s/m]. >= 0.
+    primary_stiffness : float
+        Primary suspension stiffness per axle, bogie frame to axle [N/m]. > 0.
+    primary_damping : float
+        Primary suspension viscous damping per axle [N s/m]. >= 0.
+    axle_mass : float
+        Mass of one wheelset [kg]. > 0.
+    contact_stiffness : float or None
+        Wheel-rail junction stiffness per axle [N/m]. > 0, or ``None`` for rigid contact: the
+        axles follow the track and their degrees of freedom are removed.
+    contact_damping : float
+        Wheel-rail junction viscous damping per axle [N s/m]. >= 0; unused with rigid contact.
+    seat_mass : float
+        Mass of the seat + passenger oscillator [kg]. > 0.
+    seat_stiffness : float
+        Stiffness of the seat + passenger oscillator [N/m]. > 0.
+    seat_damping : float
+        Viscous damping of the seat + passenger oscillator [N s/m]. >= 0.
+    seat_position : float
+        Position of the seat along the body, from the leading end [m]. 0 <= x <= body_length.
+    axial_force : float
+        Axial force in the body from aerodynamic drag, tension positive [N]. Default 0. A
+        compression large enough to make the coach's stiffness matrix lose positive definiteness
+        (buckling on the suspension) is refused.
+    crosswind_added_mass : float
+        Distributed added mass on the body from a crosswind at large yaw [kg/m]. >= 0, default 0.
+
+    Examples
+    --------
+    >>> from coach_model import presets
+    >>> coach = presets.modern_coach()
+    >>> stiffer = coach.replace(body_bending_stiffness=2 * coach.body_bending_stiffness)
+    >>> stiffer.body_bending_stiffness / coach.body_bending_stiffness
+    2.0
+    """
+
+    body_mass: float = _spec("kg", "car body mass, total")
+    body_length: float = _spec("m", "car body length")
+    body_bending_stiffness: float = _spec("N m^2", "EI of the equivalent uniform beam")
+    body_pitch_inertia: float | None = _spec(
+        "kg m^2", "pitch inertia of the lumped body (default: that of the uniform Rayleigh beam)",
+        None, nullable=True)
+    body_section_rotary_inertia: float = _spec(
+        "kg m", "rotary inertia of the cross-section per unit length (Rayleigh term)", 0.0,
+        strict=False)
+    body_damping_alpha: float = _spec("1/s", "internal body damping, mass-proportional", 0.0,
+                                      strict=False)
+    body_damping_beta: float = _spec("s", "internal body damping, stiffness-proportional", 0.0,
+                                     strict=False)
+    bogie_spacing: float = _spec("m", "distance between the bogie pivots, centred on the body")
+    bogie_mass: float = _spec("kg", "mass of one bogie frame")
+    bogie_pitch_inertia: float = _spec("kg m^2", "pitch inertia of one bogie frame")
+    wheelbase: float = _spec("m", "axle spacing within a bogie")
+    secondary_stiffness: float = _spec("N/m", "secondary stiffness per bogie")
+    secondary_damping: float = _spec("N s/m", "secondary damping per bogie", strict=False)
+    primary_stiffness: float = _spec("N/m", "primary stiffness per axle")
+    primary_damping: float = _spec("N s/m", "primary damping per axle", strict=False)
+    axle_mass: float = _spec("kg", "mass of one wheelset")
+    contact_stiffness: float | None = _spec(
+        "N/m", "wheel-rail stiffness per axle (null: rigid contact)", nullable=True)
+    contact_damping: float = _spec("N s/m", "wheel-rail damping per axle", strict=False)
+    seat_mass: float = _spec("kg", "seat + passenger mass")
+    seat_stiffness: float = _spec("N/m", "seat + passenger stiffness")
+    seat_damping: float = _spec("N s/m", "seat + passenger damping", strict=False)
+    seat_position: float = _spec("m", "seat position from the body's leading end", strict=False)
+    axial_force: float = _spec("N", "axial force in the body, tension positive", 0.0,
+                               minimum=-math.inf, strict=False)
+    crosswind_added_mass: float = _spec("kg/m", "crosswind added mass on the body", 0.0,
+                                        strict=False)
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            meta = f.metadata
+            if value is None and meta["nullable"]:
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                allowed = "a real number" + (" or null" if meta["nullable"] else "")
+                raise ParameterError(f.name, value, f"{allowed} [{meta['unit']}]")
+            if not math.isfinite(value):
+                raise ParameterError(f.name, value, f"a finite number [{meta['unit']}]")
+            lo = meta["minimum"]
+            if meta["strict"] and not value > lo:
+                raise ParameterError(f.name, value, f"must be > {lo:g} {meta['unit']}")
+            if not meta["strict"] and value < lo:
+                raise ParameterError(f.name, value, f"must be >= {lo:g} {meta['unit']}")
+            object.__setattr__(self, f.name, float(value))
+        self._check_geometry()
+        if self.axial_force < 0.0:
+            self._check_compression()
+
+    # -- validation across parameters ------------------------------------------------------
+    def _check_geometry(self) -> None:
+        L = self.body_length
+        if not self.bogie_spacing < L:
+            raise ParameterError("bogie_spacing", self.bogie_spacing,
+                                 f"must be < body_length = {L:g} m")
+        if not self.wheelbase < self.bogie_spacing:
+            raise ParameterError("wheelbase", self.wheelbase,
+                                 f"must be < bogie_spacing = {self.bogie_spacing:g} m "
+                                 "(the bogies must not overlap)")
+        if self.bogie_spacing + self.wheelbase > L * (1 + 1e-12):
+            raise ParameterError(
+                "wheelbase", self.wheelbase,
+                f"must be <= body_length - bogie_spacing = {L - self.bogie_spacing:g} m "
+                "(the outer axles must lie under the body)")
+        if not 0.0 <= self.seat_position <= L:
+            raise ParameterError("seat_position", self.seat_position,
+                                 f"must lie on the body: 0 <= x <= body_length = {L:g} m")
+
+    def _check_compression(self) -> None:
+        # Lazy import: the check needs the assembled stiffness, which depends on this module.
+        from .model.assembly import critical_compression
+
+        limit = critical_compression(self)
+        if -self.axial_force >= limit:
+            raise ParameterError(
+                "axial_force", self.axial_force,
+                f"compression must stay below the buckling load of the body on its suspension: "
+                f"axial_force > {-limit:.6g} N")
+
+    # -- derived quantities ----------------------------------------------------------------
+    @property
+    def body_mass_per_length(self) -> float:
+        """Translational mass of the body per unit length, crosswind added mass included [kg/m]."""
+        return self.body_mass / self.body_length + self.crosswind_added_mass
+
+    @property
+    def lumped_pitch_inertia(self) -> float:
+        """Pitch inertia used by the lumped model, crosswind added mass included [kg m^2]."""
+        L = self.body_length
+        own = self.body_pitch_inertia
+        if own is None:
+            own = self.body_mass * L**2 / 12.0 + self.body_section_rotary_inertia * L
+        return own + self.crosswind_added_mass * L**3 / 12.0
+
+    @property
+    def bogie_positions(self) -> tuple[float, float]:
+        """Positions of the leading and trailing bogie pivots along the body [m]."""
+        c = 0.5 * self.body_length
+        h = 0.5 * self.bogie_spacing
+        return (c - h, c + h)
+
+    @property
+    def axle_positions(self) -> tuple[float, float, float, float]:
+        """Positions of axles 1 to 4 along the body, leading first [m]."""
+        a = 0.5 * self.wheelbase
+        b1, b2 = self.bogie_positions
+        return (b1 - a, b1 + a, b2 - a, b2 + a)
+
+    @property
+    def rigid_contact(self) -> bool:
+        """True when the wheel-rail contact is rigid (``contact_stiffness`` is ``None``)."""
+        return self.contact_stiffness is None
+
+    # -- construction, copies and files ----------------------------------------------------
+    def replace(self, **changes: Any) -> CoachParameters:
+        """A copy with some parameters changed, validated like a new object.
+
+        Parameters
+        ----------
+        **changes
+            Parameter keys and their new values, SI units as in the class docstring.
+
+        Returns
+        -------
+        CoachParameters
+            The new, validated parameters.
+        """
+        return self.from_dict({**self.to_dict(), **changes})
+
+    def to_dict(self) -> dict[str, float | None]:
+        """The parameters as a flat dict keyed like the JSON file (SI units).
+
+        Returns
+        -------
+        dict
+            ``{key: value}`` for every parameter, optional ones included.
+        """
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    @classmethod
+    def from_dict(cls, data: Any) -> CoachParameters:
+        """Build validated parameters from a flat mapping keyed like the JSON file.
+
+        Parameters
+        ----------
+        data : mapping
+            ``{key: value}``, SI units. Unknown and missing required keys are refused.
+
+        Returns
+        -------
+        CoachParameters
+        """
+        if not isinstance(data, dict):
+            raise ParameterError("parameters", type(data).__name__,
+                                 "a JSON object (flat mapping of key to value)")
+        return cls(**{str(k): v for k, v in data.items()})
+
+    @classmethod
+    def from_json(cls, path: str | os.PathLike[str]) -> CoachParameters:
+        """Read parameters from a JSON file holding one flat object (SI units).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The JSON file.
+
+        Returns
+        -------
+        CoachParameters
+        """
+        try:
+            with open(path, encoding="utf-8") as handle:
+                data = json.load(handle)
+        except json.JSONDecodeError as exc:
+            raise ParameterError("parameters file", os.fspath(path),
+                                 f"valid JSON ({exc.msg} at line {exc.lineno} column "
+                                 f"{exc.colno})") from None
+        except UnicodeDecodeError:
+            raise ParameterError("parameters file", os.fspath(path),
+                                 "a UTF-8 text file holding JSON") from None
+        return cls.from_dict(data)
+
+    def to_json(self, path: str | os.PathLike[str]) -> None:
+        """Write the parameters to a JSON file (one flat object, SI units, indented).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The file to write; it is replaced if it exists.
+        """
+        with open(path, "w", encoding="utf-8") as handle:
+            json.dump(self.to_dict(), handle, indent=2)
+            handle.write("\n")
+
+
+_dataclass_init = CoachParameters.__init__
+
+
+def _checked_init(self: CoachParameters, **kwargs: Any) -> None:
+    names = {f.name: f for f in dataclasses.fields(CoachParameters)}
+    for key in kwargs:
+        if key not in names:
+            raise ParameterError(key, kwargs[key],
+                                 f"unknown key; the known keys are: {', '.join(names)}")
+    for name, f in names.items():
+        if f.default is dataclasses.MISSING and name not in kwargs:
+            raise ParameterError(name, "<missing>",
+                                 f"a required key [{f.metadata['unit']}]: {f.metadata['meaning']}")
+    _dataclass_init(self, **kwargs)
+
+
+_checked_init.__signature__ = inspect.signature(_dataclass_init)  # type: ignore[attr-defined]
+_checked_init.__doc__ = _dataclass_init.__doc__
+CoachParameters.__init__ = _checked_init  # type: ignore[method-assign]
+
+
+def _info() -> dict[str, dict[str, Any]]:
+    out = {}
+    for f in dataclasses.fields(CoachParameters):
+        required = f.default is dataclasses.MISSING
+        out[f.name] = {"unit": f.metadata["unit"], "meaning": f.metadata["meaning"],
+                       "required": required,
+                       "default": None if required else f.default}
+    return out
+
+
+#: Unit, meaning, requiredness and default of every parameter key, in declaration order.
+PARAMETER_INFO: dict[str, dict[str, Any]] = _info()
