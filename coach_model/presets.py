@@ -19,7 +19,7 @@ from typing import Any
 
 from .parameters import CoachParameters
 
-__all__ = ["PRESETS", "MODERN_COACH_TABLE", "modern_coach", "preset"]
+__all__ = ["MODERN_COACH_TABLE", "PRESETS", "modern_coach", "preset"]
 
 #: ``key: (value, unit, source)`` of the modern coach preset.
 MODERN_COACH_TABLE: dict[str, tuple[Any, str, str]] = {
@@ -30,7 +30,8 @@ MODERN_COACH_TABLE: dict[str, tuple[Any, str, str]] = {
     "body_bending_stiffness": (
         5.0e9, "N m^2",
         "chosen: free-free first bending at 11.3 Hz for 1280 kg/m over 25 m, within the "
-        "2e9 to 6e9 N m^2 range of steel and aluminium coach shells; meets f1 >= 10 Hz with margin"),
+        "2e9 to 6e9 N m^2 range of steel and aluminium coach shells; meets f1 >= 10 Hz "
+        "with margin"),
     "body_section_rotary_inertia": (
         1280.0, "kg m",
         "chosen: m r^2 with section radius of gyration r = 1.0 m (about 3 m shell height)"),

@@ -11,6 +11,7 @@ from .elements import (
     element_rotary_inertia,
     hermite_shape_functions,
 )
+from .rigid import rigid_body_on_supports, rigid_point_vectors
 
 __all__ = [
     "CoachModel",
@@ -24,4 +25,6 @@ __all__ = [
     "element_geometric_stiffness",
     "element_rotary_inertia",
     "hermite_shape_functions",
+    "rigid_body_on_supports",
+    "rigid_point_vectors",
 ]

@@ -42,6 +42,7 @@ from .elements import (
     element_geometric_stiffness,
     element_rotary_inertia,
 )
+from .rigid import rigid_point_vectors
 
 __all__ = ["CoachModel", "build_model", "critical_compression"]
 
@@ -144,7 +145,7 @@ class CoachModel:
 def _body_point_vectors(body: BodyKind, n_elements: int | None, length: float,
                         x: NDArray[np.float64]) -> NDArray[np.float64]:
     if body == "lumped":
-        return np.stack([np.ones_like(x), x - 0.5 * length], axis=-1)
+        return rigid_point_vectors(x - 0.5 * length)
     assert n_elements is not None
     return beam_interpolation_matrix(x, length=length, n_elements=n_elements)
 
