@@ -16,10 +16,14 @@ DOF group: body, bogies, axles, seat). Then:
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import NDArray
 
 from ..model.assembly import CoachModel
+from ..model.elements import beam_interpolation_matrix
+from ..model.rigid import rigid_point_vectors
 
 __all__ = ["ENERGY_GROUPS", "energy_fractions", "mode_labels"]
 
@@ -51,57 +55,67 @@ def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np
     dict of str to ndarray, shape (n_modes,)
         Fractions in [0, 1] summing to 1 per mode, keyed by ``ENERGY_GROUPS``.
     """
-    M = model.M
-    out = {}
-    total = np.zeros(shapes.shape[1])
-    for name, idx in _group_indices(model).items():
-        part = shapes[idx]
-        energy = np.real(np.einsum("im,ij,jm->m", part.conj(), M[np.ix_(idx, idx)], part))
-        out[name] = energy
-        total += energy
-    return {name: value / total for name, value in out.items()}
+    # M has no coupling between the groups, so the energy splits exactly by rows.
+    density = np.real(shapes.conj() * (model.M @ shapes))
+    total = density.sum(axis=0)
+    return {name: density[idx].sum(axis=0) / total
+            for name, idx in _group_indices(model).items()}
 
 
-def _rigid_basis(model: CoachModel) -> NDArray[np.float64]:
-    if model.body == "lumped":
-        return np.eye(2)
-    L = model.params.body_length
-    n = model.n_elements
-    assert n is not None
-    x = np.linspace(0.0, L, n + 1)
-    basis = np.zeros((2 * (n + 1), 2))
-    basis[0::2, 0] = 1.0
-    basis[0::2, 1] = x - 0.5 * L
-    basis[1::2, 1] = 1.0
-    return basis
+@functools.lru_cache(maxsize=64)
+def _body_geometry(body: str, n_elements: int | None, length: float):
+    """Rigid basis (bounce, pitch about the centre) and shape samples of the body's DOFs."""
+    x = np.linspace(0.0, length, _SHAPE_SAMPLES)
+    if body == "lumped":
+        basis = np.eye(2)
+        samples = rigid_point_vectors(x - 0.5 * length)
+    else:
+        assert n_elements is not None
+        nodes = np.linspace(0.0, length, n_elements + 1)
+        basis = np.zeros((2 * (n_elements + 1), 2))
+        basis[0::2, 0] = 1.0
+        basis[0::2, 1] = nodes - 0.5 * length
+        basis[1::2, 1] = 1.0
+        samples = beam_interpolation_matrix(x, length=length, n_elements=n_elements)
+    return basis, samples
 
 
-def _count_nodes(w: NDArray[np.float64]) -> int:
-    significant = np.abs(w) > 1e-3 * np.max(np.abs(w))
-    signs = np.sign(w[significant])
-    return int(np.count_nonzero(signs[1:] != signs[:-1]))
+def _count_nodes(w: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Sign changes along axis 0 of each column, ignoring near-zero samples."""
+    out = np.empty(w.shape[1], dtype=np.intp)
+    for m in range(w.shape[1]):
+        col = w[:, m]
+        signs = np.sign(col[np.abs(col) > 1e-3 * np.max(np.abs(col))])
+        out[m] = np.count_nonzero(signs[1:] != signs[:-1])
+    return out
 
 
-def _body_label(model: CoachModel, phi: NDArray[np.float64],
-                samples: NDArray[np.float64]) -> str:
+def _body_labels(model: CoachModel, phi: NDArray[np.float64]) -> list[str]:
+    """Names of body-dominated modes, ``phi`` holding their shapes as columns."""
     idx = model.body_dofs
     Mb = model.M[np.ix_(idx, idx)]
-    R = _rigid_basis(model)
+    R, samples = _body_geometry(model.body, model.n_elements, model.params.body_length)
     phi_b = phi[idx]
     gram = R.T @ Mb @ R
     coeff = np.linalg.solve(gram, R.T @ Mb @ phi_b)
     # Energies in the M-orthogonal split: bounce, pitch (decoupled by the Gram matrix), rest.
-    rigid = R @ coeff
-    flexible = phi_b - rigid
+    flexible = phi_b - R @ coeff
     e_bounce = coeff[0] ** 2 * gram[0, 0]
     e_pitch = coeff[1] ** 2 * gram[1, 1]
-    e_flex = float(flexible @ Mb @ flexible)
-    if e_flex > max(e_bounce, e_pitch):
-        w = samples @ flexible
-        order = max(_count_nodes(w) - 1, 1)
-        name = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
-        return f"{name} body bending"
-    return "body bounce" if e_bounce >= e_pitch else "body pitch"
+    e_flex = np.einsum("im,im->m", flexible, Mb @ flexible)
+    bending = e_flex > np.maximum(e_bounce, e_pitch)
+    orders = np.ones(phi.shape[1], dtype=np.intp)
+    if np.any(bending):
+        orders[bending] = np.maximum(_count_nodes(samples @ flexible[:, bending]) - 1, 1)
+    labels = []
+    for m in range(phi.shape[1]):
+        if bending[m]:
+            order = orders[m]
+            name = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
+            labels.append(f"{name} body bending")
+        else:
+            labels.append("body bounce" if e_bounce[m] >= e_pitch[m] else "body pitch")
+    return labels
 
 
 def _bogie_label(model: CoachModel, phi: NDArray[np.float64]) -> str:
@@ -150,23 +164,18 @@ def mode_labels(model: CoachModel, shapes: NDArray[np.float64]) -> tuple[str, ..
     """
     fractions = energy_fractions(model, shapes)
     names = list(fractions)
-    table = np.stack([fractions[k] for k in names])
-    dominant = np.argmax(table, axis=0)
-    samples = None
-    labels = []
+    dominant = np.argmax(np.stack([fractions[k] for k in names]), axis=0)
+    labels = [""] * shapes.shape[1]
+    body = np.flatnonzero(dominant == names.index("body"))
+    if body.size:
+        for m, label in zip(body, _body_labels(model, shapes[:, body]), strict=True):
+            labels[m] = label
     for m in range(shapes.shape[1]):
         group = names[dominant[m]]
-        phi = shapes[:, m]
-        if group == "body":
-            if samples is None:
-                L = model.params.body_length
-                x = np.linspace(0.0, L, _SHAPE_SAMPLES)
-                samples = model.body_displacement_matrix(x)[:, model.body_dofs]
-            labels.append(_body_label(model, phi, samples))
-        elif group == "bogies":
-            labels.append(_bogie_label(model, phi))
+        if group == "bogies":
+            labels[m] = _bogie_label(model, shapes[:, m])
         elif group == "axles":
-            labels.append(_axle_label(model, phi))
-        else:
-            labels.append("seat bounce")
+            labels[m] = _axle_label(model, shapes[:, m])
+        elif group == "seat":
+            labels[m] = "seat bounce"
     return tuple(labels)
