@@ -1,0 +1,35 @@
+"""The README is the front door: its Python examples run, and its commands are what CI runs."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def test_python_blocks_run():
+    blocks = re.findall(r"```python\n(.*?)```", README, flags=re.S)
+    assert blocks, "the README should show how to use the package from Python"
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), {})
+
+
+def test_ci_runs_exactly_the_readme_test_command():
+    lines = [line.strip() for line in README.splitlines()]
+    index = lines.index("Run the tests (exactly what CI runs, `.ci/run`; the notebooks are "
+                        "executed too):")
+    command = next(line for line in lines[index + 1:] if line)
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert command in [line.strip() for line in ci]
+
+
+def test_parameter_table_lists_every_key_with_its_unit():
+    from coach_model import PARAMETER_INFO
+
+    for key, info in PARAMETER_INFO.items():
+        row = next((line for line in README.splitlines() if line.startswith(f"| `{key}` |")),
+                   None)
+        assert row is not None, f"{key} is missing from the README's parameter table"
+        assert f"| {info['unit']} |" in row, f"{key}: unit {info['unit']} not in its row"
