@@ -7,10 +7,11 @@ Conventions
 - A body mode shape is the body's vertical displacement ``w(x)`` along the body, from its leading
   end (``x = 0``) to its trailing end (``x = L``), positive upward, from ``modes.body_shapes(x)``
   on an even grid of ``n_points`` positions. Each shape is scaled by one number so that its
-  largest ``|w|`` on the grid is ``+1``: a real (undamped) shape is divided by its value where
-  ``|w|`` is largest; a complex (damped) shape is first multiplied by the unit phase that makes
-  that value real and positive, and its real part is plotted. The scaling changes neither the
-  shape nor the position of its nodes: the plot never alters the physics.
+  largest ``|w|`` on the grid is 1 and its value at the peak (the first peak from the leading
+  end, when two are equal within 1e-6, as in pitch) is positive: a real (undamped) shape is
+  divided by that value; a complex (damped) shape is first multiplied by the unit phase that
+  makes that value real and positive, and its real part is plotted. The scaling changes neither
+  the shape nor the position of its nodes: the plot never alters the physics.
 - A mode whose body displacement is below ``1e-9`` of its largest DOF component (a bogie pitching
   about a pivot that leaves the body still) has no shape to normalise: it is drawn as zero and
   its legend says "body at rest".
@@ -57,6 +58,8 @@ Y_AXIS_TITLE = "vertical displacement (normalised) [-]"
 #: Below this fraction of a shape's largest DOF component the body counts as at rest [-].
 _AT_REST = 1e-9
 _MAX_POINTS = 100_001
+#: Points within this fraction of a shape's peak magnitude count as tied peaks [-].
+_PEAK_TIE = 1e-6
 
 Modes = UndampedModes | DampedModes
 
@@ -121,15 +124,20 @@ def _check_max_modes(modes: Modes, max_modes: Any) -> int:
 
 
 def _normalise(w: NDArray, shapes: NDArray) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """Scale each column of ``w`` (len(x), k) to a real shape with max |w| = +1."""
+    """Scale each column of ``w`` (len(x), k) to a real shape with max |w| = 1.
+
+    The reference point, whose value is made real and positive, is the first (smallest x) of the
+    points within ``_PEAK_TIE`` of the peak magnitude, so that a shape with two equal peaks (the
+    antisymmetric pitch) gets the same sign whatever the rounding.
+    """
     magnitude = np.abs(w)
-    peak_row = np.argmax(magnitude, axis=0)
-    columns = np.arange(w.shape[1])
-    peak = w[peak_row, columns]
-    peak_size = magnitude[peak_row, columns]
+    peak_size = np.max(magnitude, axis=0)
+    reference_row = np.argmax(magnitude >= (1.0 - _PEAK_TIE) * peak_size[None, :], axis=0)
+    reference = w[reference_row, np.arange(w.shape[1])]
     at_rest = peak_size <= _AT_REST * np.max(np.abs(shapes), axis=0)
-    scale = np.where(at_rest, 1.0, peak)
-    out = np.real(w / scale[None, :])
+    phase = np.where(at_rest, 1.0, reference / np.where(at_rest, 1.0, np.abs(reference)))
+    scale = np.where(at_rest, 1.0, peak_size)
+    out = np.real(w * (np.conj(phase) / scale)[None, :])
     out[:, at_rest] = 0.0
     return out, at_rest
 
