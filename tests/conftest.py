@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
+from scipy.optimize import brentq
 
 from coach_model import build_model, presets, undamped_modes
 
@@ -24,6 +26,26 @@ def free_free_frequencies_hz(*, length: float, bending_stiffness: float,
     """Closed-form free-free Euler-Bernoulli bending frequencies [Hz]."""
     bl = FREE_FREE_BETA_L[:count]
     return bl**2 / (2.0 * np.pi * length**2) * np.sqrt(bending_stiffness / mass_per_length)
+
+
+def exact_free_free_mode(beta_l: float):
+    """Exact free-free Euler-Bernoulli mode shape w and slope w' on [0, 1] (textbook form)."""
+    b = brentq(lambda t: np.cos(t) * np.cosh(t) - 1.0, beta_l - 0.01, beta_l + 0.01, xtol=1e-14)
+    s = (np.cosh(b) - np.cos(b)) / (np.sinh(b) - np.sin(b))
+
+    def w(x):
+        return np.cosh(b * x) + np.cos(b * x) - s * (np.sinh(b * x) + np.sin(b * x))
+
+    def dw(x):
+        return b * (np.sinh(b * x) - np.sin(b * x) - s * (np.cosh(b * x) + np.cos(b * x)))
+
+    return w, dw
+
+
+def slope_ratio(beta_l: float) -> float:
+    """int_0^1 w'^2 / int_0^1 w^2 of the exact free-free mode (unit length) [-]."""
+    w, dw = exact_free_free_mode(beta_l)
+    return quad(lambda x: dw(x) ** 2, 0, 1)[0] / quad(lambda x: w(x) ** 2, 0, 1)[0]
 
 
 @pytest.fixture(scope="session")

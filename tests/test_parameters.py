@@ -13,8 +13,8 @@ from coach_model.errors import CoachModelError, ParameterError
 from coach_model.model import critical_compression
 
 MASS_KEYS = ["body_mass", "bogie_mass", "bogie_pitch_inertia", "axle_mass", "seat_mass"]
-STRICT_POSITIVE_KEYS = MASS_KEYS + [
-    "body_length", "body_bending_stiffness", "bogie_spacing", "wheelbase",
+STRICT_POSITIVE_KEYS = [
+    *MASS_KEYS, "body_length", "body_bending_stiffness", "bogie_spacing", "wheelbase",
     "secondary_stiffness", "primary_stiffness", "seat_stiffness"]
 NON_NEGATIVE_KEYS = ["body_section_rotary_inertia", "body_damping_alpha", "body_damping_beta",
                      "secondary_damping", "primary_damping", "contact_damping", "seat_damping",
@@ -224,7 +224,7 @@ def test_non_finite(key, value):
     assert_names(exc, key, value)
 
 
-@pytest.mark.parametrize("key", STRICT_POSITIVE_KEYS + ["contact_stiffness", "body_pitch_inertia"])
+@pytest.mark.parametrize("key", [*STRICT_POSITIVE_KEYS, "contact_stiffness", "body_pitch_inertia"])
 @pytest.mark.parametrize("value", [0.0, -1.0])
 def test_not_positive(key, value):
     with pytest.raises(ParameterError) as exc:
