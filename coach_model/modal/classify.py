@@ -80,6 +80,14 @@ def _body_geometry(body: str, n_elements: int | None, length: float):
     return basis, samples
 
 
+def _ordinal(n: int) -> str:
+    """'first' ... 'eighth', then '9th', '21st', '22nd', '23rd', '111th'."""
+    if n <= len(_ORDINALS):
+        return _ORDINALS[n - 1]
+    suffix = "th" if 11 <= n % 100 <= 13 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
+    return f"{n}{suffix}"
+
+
 def _count_nodes(w: NDArray[np.float64]) -> NDArray[np.intp]:
     """Sign changes along axis 0 of each column, ignoring near-zero samples."""
     out = np.empty(w.shape[1], dtype=np.intp)
@@ -110,9 +118,7 @@ def _body_labels(model: CoachModel, phi: NDArray[np.float64]) -> list[str]:
     labels = []
     for m in range(phi.shape[1]):
         if bending[m]:
-            order = orders[m]
-            name = _ORDINALS[order - 1] if order <= len(_ORDINALS) else f"{order}th"
-            labels.append(f"{name} body bending")
+            labels.append(f"{_ordinal(int(orders[m]))} body bending")
         else:
             labels.append("body bounce" if e_bounce[m] >= e_pitch[m] else "body pitch")
     return labels

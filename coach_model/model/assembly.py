@@ -383,7 +383,10 @@ def critical_compression(params: CoachParameters) -> float:
     limits = []
     for body, n_el in (("lumped", None), ("beam", _CRITICAL_MESH)):
         unloaded = _assemble(params, body, n_el, False, 0.0)["K"]
-        unit = _assemble(params, body, n_el, False, 1.0)["K"] - unloaded
+        body_unit = _body_matrices(params, body, n_el, 1.0)[2]
+        unit = np.zeros_like(unloaded)
+        nb = body_unit.shape[0]
+        unit[:nb, :nb] = body_unit
         # unit is positive semi-definite: solve unit v = mu K0 v, P_crit = 1 / max(mu).
         mu = scipy.linalg.eigh(unit, unloaded, eigvals_only=True)
         limits.append(1.0 / mu[-1] if mu[-1] > 0 else np.inf)

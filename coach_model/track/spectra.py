@@ -514,7 +514,21 @@ class TrackSpectrum(ABC):
                              "at long wavelengths")
 
     def standard_deviation(self, *, wavelength_min: float, wavelength_max: float) -> float:
-        """Standard deviation of the profile in a wavelength band [m]; see :meth:`variance`."""
+        """Standard deviation of the profile in a wavelength band; see :meth:`variance`.
+
+        Parameters
+        ----------
+        wavelength_min : float
+            Shortest wavelength of the band [m]. > 0.
+        wavelength_max : float
+            Longest wavelength of the band [m]. > wavelength_min; ``inf`` only where the
+            variance converges.
+
+        Returns
+        -------
+        float
+            Standard deviation of the profile [m].
+        """
         return math.sqrt(self.variance(wavelength_min=wavelength_min,
                                        wavelength_max=wavelength_max))
 

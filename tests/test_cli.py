@@ -1,0 +1,187 @@
+"""The coach-model command line: outputs, exit statuses and one-line errors."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from coach_model import CoachParameters, presets
+from coach_model.cli import main
+
+
+@pytest.fixture
+def params_file(tmp_path):
+    path = tmp_path / "coach.json"
+    presets.modern_coach().to_json(path)
+    return path
+
+
+def run(capsys, argv):
+    status = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def assert_one_line_error(status, out, err):
+    assert status == 2
+    assert out == ""
+    assert err.endswith("\n")
+    assert err.count("\n") == 1, err
+    assert "Traceback" not in err
+    assert "error" in err
+
+
+def test_modes_table(capsys, params_file):
+    status, out, err = run(capsys, ["modes", params_file])
+    assert status == 0
+    assert err == ""
+    for name in ("body bounce", "body pitch", "first body bending", "seat bounce", "PASS",
+                 "25 DOF"):
+        assert name in out
+    rows = [line for line in out.splitlines() if line.strip()[:1].isdigit()]
+    assert len(rows) == 25
+
+
+def test_modes_json(capsys, params_file):
+    status, out, _ = run(capsys, ["modes", params_file, "--json"])
+    assert status == 0
+    result = json.loads(out)
+    f = np.array(result["frequencies_hz"])
+    assert f.size == 25 == result["n_dof"]
+    assert np.all(np.diff(f) >= 0) and np.all(f > 0)
+    assert len(result["labels"]) == f.size
+    assert result["first_bending_passed"] is True
+    assert result["first_bending_hz"] >= 10.0
+    assert result["first_bending_hz"] in result["frequencies_hz"]
+
+
+def test_modes_damped_json(capsys, params_file):
+    status, out, _ = run(capsys, ["modes", params_file, "--damped", "--json"])
+    assert status == 0
+    result = json.loads(out)
+    n = len(result["frequencies_hz"])
+    assert len(result["damping_ratios"]) == n == len(result["labels"])
+    assert len(result["damped_frequencies_hz"]) == n
+    zeta = np.array(result["damping_ratios"])
+    assert np.all((zeta >= 0) & (zeta <= 1))
+    assert np.all(np.array(result["damped_frequencies_hz"])
+                  <= np.array(result["frequencies_hz"]) * (1 + 1e-12))
+
+
+def test_modes_damped_table(capsys, params_file):
+    status, out, _ = run(capsys, ["modes", params_file, "--damped"])
+    assert status == 0
+    assert "zeta" in out and "damped" in out
+
+
+def test_lumped_without_seat(capsys, params_file):
+    status, out, _ = run(capsys, ["modes", params_file, "--body", "lumped", "--no-seat",
+                                  "--json"])
+    assert status == 0
+    result = json.loads(out)
+    assert len(result["frequencies_hz"]) == 10
+    assert result["first_bending_hz"] is None
+    assert result["first_bending_passed"] is None
+
+
+def test_elements_option(capsys, params_file):
+    status, out, _ = run(capsys, ["modes", params_file, "--elements", "12", "--json"])
+    assert status == 0
+    assert json.loads(out)["n_dof"] == 2 * 13 + 9
+
+
+def test_bad_parameter_value(capsys, tmp_path):
+    data = presets.modern_coach().to_dict()
+    data["body_mass"] = -5.0
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    status, out, err = run(capsys, ["modes", path])
+    assert_one_line_error(status, out, err)
+    assert "body_mass" in err and "-5.0" in err
+
+
+def test_bad_json(capsys, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text("{ nope", encoding="utf-8")
+    assert_one_line_error(*run(capsys, ["modes", path]))
+
+
+def test_non_object_json(capsys, tmp_path):
+    path = tmp_path / "list.json"
+    path.write_text("[1, 2]", encoding="utf-8")
+    assert_one_line_error(*run(capsys, ["modes", path]))
+
+
+def test_missing_file(capsys, tmp_path):
+    path = tmp_path / "missing.json"
+    status, out, err = run(capsys, ["modes", path])
+    assert_one_line_error(status, out, err)
+    assert "missing.json" in err
+
+
+def test_directory_instead_of_file(capsys, tmp_path):
+    assert_one_line_error(*run(capsys, ["modes", tmp_path]))
+
+
+@pytest.mark.parametrize("argv", [
+    ["modes", "{f}", "--elements", "0"],
+    ["modes", "{f}", "--elements", "501"],
+    ["modes", "{f}", "--elements", "two"],
+    ["modes", "{f}", "--body", "flexible"],
+    ["modes", "{f}", "--frobnicate"],
+    ["launch"],
+    [],
+])
+def test_bad_options(capsys, params_file, argv):
+    argv = [a.format(f=params_file) for a in argv]
+    # The exit status is either returned or raised by argparse as SystemExit(2).
+    try:
+        status = main(argv)
+    except SystemExit as exc:
+        status = exc.code
+    out, err = capsys.readouterr()
+    assert_one_line_error(status, out, err)
+
+
+def test_preset_to_file_loads_back(capsys, tmp_path):
+    path = tmp_path / "p.json"
+    status, _out, err = run(capsys, ["preset", "-o", path])
+    assert status == 0 and err == ""
+    assert CoachParameters.from_json(path) == presets.modern_coach()
+
+
+def test_preset_to_stdout(capsys):
+    status, out, _ = run(capsys, ["preset"])
+    assert status == 0
+    assert CoachParameters.from_dict(json.loads(out)) == presets.modern_coach()
+
+
+def _command():
+    script = shutil.which("coach-model")
+    if script is None:
+        bin_dir = __import__("pathlib").Path(sys.executable).parent
+        candidate = bin_dir / "coach-model"
+        if candidate.exists():
+            script = str(candidate)
+    return [script] if script else [sys.executable, "-m", "coach_model.cli"]
+
+
+def test_subprocess_module_and_script(tmp_path):
+    path = tmp_path / "c.json"
+    presets.modern_coach().to_json(path)
+    for command in ([sys.executable, "-m", "coach_model.cli"], _command()):
+        done = subprocess.run([*command, "modes", str(path), "--json"], capture_output=True,
+                              text=True, timeout=60, check=False)
+        assert done.returncode == 0, done.stderr
+        assert len(json.loads(done.stdout)["frequencies_hz"]) == 25
+    bad = subprocess.run([sys.executable, "-m", "coach_model.cli", "modes",
+                          str(tmp_path / "nope.json")], capture_output=True, text=True,
+                         timeout=60, check=False)
+    assert bad.returncode == 2
+    assert bad.stdout == ""
+    assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr

@@ -1,0 +1,64 @@
+"""The first-bending design check (>= 10 Hz)."""
+
+from __future__ import annotations
+
+import pytest
+from conftest import free_free_frequencies_hz
+
+from coach_model import build_model, check_first_bending, damped_modes, undamped_modes
+from coach_model.design import FIRST_BENDING_MINIMUM_HZ, BendingCheck
+
+
+def test_minimum_is_ten_hertz():
+    assert FIRST_BENDING_MINIMUM_HZ == 10.0
+
+
+def test_preset_passes(preset, beam_modes):
+    check = check_first_bending(beam_modes)
+    assert isinstance(check, BendingCheck)
+    assert check.passed is True
+    assert check.minimum_hz == 10.0
+    # Independent estimate: the free-free beam, lowered by rotary inertia, r = sqrt(rho_I / m).
+    free = free_free_frequencies_hz(length=preset.body_length,
+                                    bending_stiffness=preset.body_bending_stiffness,
+                                    mass_per_length=preset.body_mass_per_length, count=1)[0]
+    assert check.frequency_hz == pytest.approx(free, rel=6e-2)
+    assert check.frequency_hz >= 10.0
+    assert "PASS" in str(check)
+
+
+def test_low_stiffness_coach_fails(preset):
+    soft = preset.replace(body_bending_stiffness=1.5e9)
+    free = free_free_frequencies_hz(length=soft.body_length,
+                                    bending_stiffness=soft.body_bending_stiffness,
+                                    mass_per_length=soft.body_mass_per_length, count=1)[0]
+    assert free < 7.0  # the closed form already says so
+    check = check_first_bending(undamped_modes(build_model(soft)))
+    assert check.passed is False
+    assert check.frequency_hz < 10.0
+    assert "FAIL" in str(check)
+
+
+def test_damped_modes_are_accepted(beam_model, beam_modes):
+    check = check_first_bending(damped_modes(beam_model))
+    assert check.passed is True
+    assert check.frequency_hz == pytest.approx(beam_modes.first_bending_frequency_hz, rel=5e-2)
+
+
+def test_lumped_model_is_not_applicable(lumped_modes):
+    check = check_first_bending(lumped_modes)
+    assert check.frequency_hz is None
+    assert check.passed is None
+    assert "not applicable" in str(check)
+
+
+@pytest.mark.parametrize(("minimum", "passed"), [(5.0, True), (1e3, False)])
+def test_custom_minimum(beam_modes, minimum, passed):
+    check = check_first_bending(beam_modes, minimum_hz=minimum)
+    assert check.minimum_hz == minimum
+    assert check.passed is passed
+
+
+def test_check_at_the_boundary():
+    assert BendingCheck(frequency_hz=10.0, minimum_hz=10.0).passed is True
+    assert BendingCheck(frequency_hz=9.999, minimum_hz=10.0).passed is False
