@@ -5,12 +5,19 @@ bogies and four axles, after E. Aba's 1994 doctoral thesis (Istanbul Technical U
 the README for the conventions, which :mod:`coach_model.parameters` states once.
 """
 
-from . import presets
+from . import presets, track
 from .design import BendingCheck, check_first_bending
 from .errors import CoachModelError, ParameterError
 from .modal import DampedModes, UndampedModes, damped_modes, undamped_modes
 from .model import CoachModel, build_model
 from .parameters import PARAMETER_INFO, CoachParameters
+from .response import (
+    frequency_response,
+    harmonic_response,
+    output_set,
+    random_response,
+    time_response,
+)
 
 __all__ = [
     "PARAMETER_INFO",
@@ -24,6 +31,12 @@ __all__ = [
     "build_model",
     "check_first_bending",
     "damped_modes",
+    "frequency_response",
+    "harmonic_response",
+    "output_set",
     "presets",
+    "random_response",
+    "time_response",
+    "track",
     "undamped_modes",
 ]

@@ -12,7 +12,6 @@ import importlib
 import inspect
 import pkgutil
 import re
-import warnings
 
 import pytest
 
@@ -159,17 +158,3 @@ def test_every_argument_is_documented(key, obj, is_class):
     if not is_class:
         stale = sorted(documented - {_normalise(a) for a in arguments})
         assert not stale, f"{key}: documents arguments it does not take: {stale}"
-
-
-def test_report_parameters_without_a_unit():
-    """Not enforced: list the documented parameters whose description gives no [unit]."""
-    lacking = []
-    for key, obj, _is_class in CALLABLES:
-        for name, text in documented_parameters(inspect.getdoc(obj)).items():
-            if name.startswith("*"):
-                continue
-            if not re.search(r"\[[^\]]*\]", text):
-                lacking.append(f"{key}({name})")
-    if lacking:
-        warnings.warn("parameters documented without a [unit]: " + ", ".join(lacking),
-                      UserWarning, stacklevel=1)

@@ -267,3 +267,23 @@ def test_bad_axle_input():
     with pytest.raises(ParameterError):
         r.elevation([math.nan])
     assert isinstance(r, ProfileRealisation)
+
+
+def test_fast_uniform_grid_evaluation_equals_the_direct_harmonic_sum():
+    """axle_inputs on a long uniform grid (factored BLAS path) against elevation()/slope()."""
+    from coach_model.track import GermanSpectrum, axle_inputs, profile_realisation
+
+    realisation = profile_realisation(GermanSpectrum("high"), length=1000.0, spacing=0.25,
+                                      rng=5, wavelength_min=2.0, wavelength_max=100.0)
+    axles = np.array([1.72, 4.28, 20.72, 23.28])
+    speed = 37.0
+    time = np.arange(0.0, 60.0, 0.003)  # runs past one period of the track (27 s)
+    u, u_dot = axle_inputs(realisation, speed=speed, axle_positions=axles, time=time,
+                           start=12.5)
+    pick = np.arange(0, time.size, 97)
+    positions = 12.5 + speed * time[pick, None] - (axles - axles[0])[None, :]
+    scale = np.max(np.abs(u))
+    np.testing.assert_allclose(u[pick], realisation.elevation(positions), rtol=0,
+                               atol=1e-11 * scale)
+    np.testing.assert_allclose(u_dot[pick], speed * realisation.slope(positions), rtol=0,
+                               atol=1e-11 * np.max(np.abs(u_dot)))

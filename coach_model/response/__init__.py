@@ -1,14 +1,40 @@
-"""Responses of the coach to track input: outputs, harmonic, frequency and random responses."""
+"""Responses of the coach to track input.
 
+- :mod:`.outputs`: named outputs (body displacement/acceleration at x, seat, deflections, DOFs);
+- :mod:`.track_input`: how one profile reaches the four axles (delays at speed v, or in phase);
+- :mod:`.harmonic`: transient response to harmonic track input, closed-form modal superposition;
+- :mod:`.time_response`: response to any sampled axle input, exact first-order-hold discretisation;
+- :mod:`.track_run`: the coach running over a realised random track;
+- :mod:`.frequency`: transfer functions by complex modal superposition;
+- :mod:`.random`: output spectra and r.m.s. on a random track (exact, and the thesis's modal
+  method).
+"""
+
+from .frequency import FrequencyResponse, frequency_response, wheel_force_input
+from .harmonic import HarmonicResponse, harmonic_response
 from .outputs import Output, OutputSet, output, output_set
+from .random import RandomResponse, modal_damping_coupling, random_response
+from .time_response import TimeResponse, time_response
 from .track_input import axle_delays, axle_phase_factors, check_speed
+from .track_run import track_run_response
 
 __all__ = [
+    "FrequencyResponse",
+    "HarmonicResponse",
     "Output",
     "OutputSet",
+    "RandomResponse",
+    "TimeResponse",
     "axle_delays",
     "axle_phase_factors",
     "check_speed",
+    "frequency_response",
+    "harmonic_response",
+    "modal_damping_coupling",
     "output",
     "output_set",
+    "random_response",
+    "time_response",
+    "track_run_response",
+    "wheel_force_input",
 ]

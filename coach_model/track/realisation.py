@@ -117,6 +117,29 @@ class ProfileRealisation:
             return float(out[0])  # type: ignore[return-value]
         return out.reshape(positions.shape)
 
+    def _uniform_sums(self, first: float, step: float, count: int
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Elevation and slope at ``first + n step``, n = 0 .. count-1, exactly and fast.
+
+        The harmonic sum ``Re sum_k c_k exp(j Omega_k s)`` at uniformly spaced ``s`` factors as a
+        matrix product: with ``n = p B + q``, ``exp(j Omega_k s_n) = exp(j Omega_k (first +
+        p B step)) exp(j Omega_k q step)``, so the ``count x n_harmonics`` sum costs one BLAS
+        product instead of as many cosines. Block starts are reduced modulo the period (exact:
+        every ``Omega_k`` is a multiple of ``2 pi / length``).
+        """
+        k = self.wavenumbers
+        coefficients = self.amplitudes * np.exp(1j * self.phases)
+        block = max(1, math.isqrt(count))
+        rows = -(-count // block)
+        starts = np.mod(first + step * block * np.arange(rows), self.length)
+        left = np.exp(1j * np.outer(starts, k))
+        right = np.exp(1j * np.outer(k, step * np.arange(block)))
+        both = np.stack([coefficients, 1j * k * coefficients], axis=1)  # (n_k, 2)
+        out = np.empty((2, rows * block))
+        for i in range(2):
+            out[i] = ((left * both[:, i]) @ right).real.ravel()
+        return out[0, :count], out[1, :count]
+
     def elevation(self, x: ArrayLike) -> NDArray[np.float64]:
         """Exact elevation at any positions (periodic with period :attr:`length`).
 
@@ -357,5 +380,15 @@ def axle_inputs(
             or not math.isfinite(float(start)):
         raise ParameterError("start", start, "a finite track position [m]")
     track_positions = float(start) + v * t[:, None] - (x - x[0])[None, :]
+    steps = np.diff(t)
+    if t.size > 64 and steps[0] > 0 and np.all(np.abs(steps - steps[0]) <= 1e-9 * steps[0]):
+        # Uniform time grid: the fast exact evaluation, axle by axle.
+        displacement = np.empty(track_positions.shape)
+        slope = np.empty(track_positions.shape)
+        step = v * (t[-1] - t[0]) / (t.size - 1)
+        for i in range(x.size):
+            displacement[:, i], slope[:, i] = realisation._uniform_sums(
+                track_positions[0, i], step, t.size)
+        return AxleInputs(displacement=displacement, velocity=v * slope)
     return AxleInputs(displacement=realisation.elevation(track_positions),
                       velocity=v * realisation.slope(track_positions))

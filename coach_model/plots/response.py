@@ -1,0 +1,782 @@
+"""Plots and tables of the coach's responses (plotly figures, returned and never shown).
+
+What is drawn is exactly what the analysis object holds: no value is rescaled, smoothed or
+re-integrated by the plot.
+
+Conventions
+-----------
+- Frequencies in hertz [Hz] (``f = omega / 2 pi``), or angular frequency [rad/s] where said;
+  speeds in m/s (SI) with km/h (``3.6 v``) as a second tick label; wavenumbers (spatial angular
+  frequencies) ``Omega = 2 pi / wavelength`` [rad/m]; time in seconds [s].
+- Every spectrum is ONE-SIDED (as :mod:`coach_model.track.spectra` and
+  :mod:`coach_model.response.random`): an output PSD per hertz is ``RandomResponse.psd_per_hz``
+  [unit^2/Hz], per rad/s ``RandomResponse.psd`` [unit^2/(rad/s)]; its integral over
+  ``f > 0`` (or ``omega > 0``) is the mean square.
+- Outputs of different units never share an axis: a figure has one panel (row, shared x axis)
+  per unit, in the order the units first appear, and each panel's y-axis title carries its
+  unit. The legend names the outputs.
+- On a logarithmic axis plotly leaves out values <= 0 (e.g. ``f = 0``); the data are kept.
+
+Requires plotly (``pip install coach_model[notebooks]``).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import numbers
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import plotly.graph_objects as go
+from numpy.typing import ArrayLike, NDArray
+from plotly.subplots import make_subplots
+
+from ..errors import ParameterError
+from ..response.frequency import FrequencyResponse
+from ..response.random import RandomResponse
+from ..response.time_response import TimeResponse
+from ..track.spectra import TrackSpectrum
+
+__all__ = [
+    "KMH_PER_MS",
+    "frequency_response_plot",
+    "psd_plot",
+    "refresh_figure",
+    "rms_plot",
+    "rms_table",
+    "rms_table_html",
+    "rms_table_text",
+    "rms_vs_speed_plot",
+    "squared_unit",
+    "time_history_plot",
+    "track_spectrum_plot",
+]
+
+#: km/h per m/s (exact: 3600 s/h / 1000 m/km).
+KMH_PER_MS = 3.6
+
+#: Default plotted wavelength band of :func:`track_spectrum_plot` when no spectrum states a
+#: finite validity, (shortest, longest) [m].
+DEFAULT_WAVELENGTH_RANGE = (1.0, 1000.0)
+
+_DASHES = ("solid", "dash", "dot", "dashdot", "longdash", "longdashdot")
+_COLOURS = ("#636efa", "#ef553b", "#00cc96", "#ab63fa", "#ffa15a", "#19d3f3", "#ff6692",
+            "#b6e880", "#ff97ff", "#fecb52")
+_MAX_POINTS = 100_001
+
+
+# --- small helpers ---------------------------------------------------------------------------
+
+def squared_unit(unit: str) -> str:
+    """The square of a unit, as text: ``"m"`` -> ``"m^2"``, ``"m/s^2"`` -> ``"(m/s^2)^2"``.
+
+    Parameters
+    ----------
+    unit : str
+        A unit as written by :mod:`coach_model.response.outputs` (``"m"``, ``"m/s^2"``, ...).
+
+    Returns
+    -------
+    str
+    """
+    return f"({unit})^2" if any(c in unit for c in "/^ ") else f"{unit}^2"
+
+
+def _speed_text(speed: float) -> str:
+    return f"v = {speed:g} m/s ({KMH_PER_MS * speed:.0f} km/h)"
+
+
+def _check_bool(key: str, value: Any) -> bool:
+    if not isinstance(value, bool | np.bool_):
+        raise ParameterError(key, value, "True or False")
+    return bool(value)
+
+
+def _select(available: Sequence[str], names: Any, key: str = "names") -> list[str]:
+    """Validated subset of ``available`` (None: all), in the order given."""
+    allowed = f"None, one name or a non-empty sequence of distinct names among {list(available)}"
+    if names is None:
+        return list(available)
+    if isinstance(names, str):
+        names = [names]
+    if not isinstance(names, Sequence) or isinstance(names, bytes):
+        raise ParameterError(key, names, allowed)
+    chosen = list(names)
+    if not chosen or len(set(chosen)) != len(chosen):
+        raise ParameterError(key, names, allowed)
+    for name in chosen:
+        if name not in available:
+            raise ParameterError(key, name, allowed)
+    return chosen
+
+
+def _panels(units: Sequence[str]) -> tuple[list[str], list[int]]:
+    """Distinct units in order of appearance, and the 1-based panel row of each entry."""
+    distinct: list[str] = []
+    for unit in units:
+        if unit not in distinct:
+            distinct.append(unit)
+    return distinct, [distinct.index(unit) + 1 for unit in units]
+
+
+def _figure(n_rows: int) -> go.Figure:
+    if n_rows == 1:
+        figure = go.Figure()
+    else:
+        figure = make_subplots(rows=n_rows, cols=1, shared_xaxes=True, vertical_spacing=0.06)
+    figure.update_layout(template="plotly_white", height=max(450, 300 * n_rows))
+    return figure
+
+
+def _add(figure: go.Figure, trace: go.Scatter, row: int, n_rows: int) -> None:
+    if n_rows == 1:
+        figure.add_trace(trace)
+    else:
+        figure.add_trace(trace, row=row, col=1)
+
+
+def _axes(figure: go.Figure, n_rows: int, *, x_title: str, y_titles: Sequence[str],
+          log_x: bool, log_y: bool) -> None:
+    for row in range(1, n_rows + 1):
+        selector = {} if n_rows == 1 else {"row": row, "col": 1}
+        figure.update_yaxes(title_text=y_titles[row - 1], type="log" if log_y else "linear",
+                            **selector)
+        figure.update_xaxes(type="log" if log_x else "linear",
+                            title_text=x_title if row == n_rows else None, **selector)
+
+
+# --- frequency response ---------------------------------------------------------------------
+
+def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str | None = None,
+                            quantity: str = "magnitude", log_x: bool = True,
+                            log_y: bool | None = None) -> go.Figure:
+    """Transfer functions against frequency, one line per output.
+
+    Parameters
+    ----------
+    fr : FrequencyResponse
+        From :func:`coach_model.response.frequency.frequency_response`.
+    names : str or sequence of str, optional
+        Outputs to draw, among ``fr.names``. Default: all.
+    quantity : {"magnitude", "phase"}, optional
+        ``"magnitude"`` (default): ``|H|`` = ``fr.magnitude`` [fr.units], one panel per unit;
+        ``"phase"``: ``fr.phase`` [rad], in (-pi, pi], one panel.
+    log_x : bool, optional
+        Logarithmic frequency axis. Default True.
+    log_y : bool, optional
+        Logarithmic y axis. Default: True for the magnitude, False for the phase.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` per output: x ``fr.frequencies_hz`` [Hz], y as above; the title says the
+        input (track profile or wheel-rail force) and the axle delays (speed, or in phase).
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``fr``, ``names``, ``quantity``, ``log_x`` or ``log_y``.
+    """
+    if not isinstance(fr, FrequencyResponse):
+        raise ParameterError("fr", type(fr).__name__,
+                             "a FrequencyResponse (coach_model.response.frequency_response)")
+    if quantity not in ("magnitude", "phase"):
+        raise ParameterError("quantity", quantity, "'magnitude' or 'phase'")
+    log_x = _check_bool("log_x", log_x)
+    log_y = (quantity == "magnitude") if log_y is None else _check_bool("log_y", log_y)
+    chosen = _select(fr.names, names)
+    columns = [fr.names.index(name) for name in chosen]
+    units = [fr.units[k] for k in columns]
+    if quantity == "magnitude":
+        distinct, rows = _panels(units)
+        values = fr.magnitude
+        y_titles = [f"|H| [{unit}]" for unit in distinct]
+    else:
+        distinct, rows = ["rad"], [1] * len(chosen)
+        values = fr.phase
+        y_titles = ["phase of H [rad]"]
+    figure = _figure(len(distinct))
+    for i, (k, row) in enumerate(zip(columns, rows, strict=True)):
+        trace = go.Scatter(x=fr.frequencies_hz, y=values[:, k], mode="lines",
+                           name=f"{fr.names[k]} [{fr.units[k]}]",
+                           line={"color": _COLOURS[i % len(_COLOURS)]})
+        _add(figure, trace, row, len(distinct))
+    _axes(figure, len(distinct), x_title="frequency [Hz]", y_titles=y_titles, log_x=log_x,
+          log_y=log_y)
+    source = "track profile under the leading axle" if fr.input == "track" else \
+        "unit wheel-rail forces"
+    delays = ("all axles in phase" if fr.speed is None
+              else f"axles delayed at {_speed_text(fr.speed)}")
+    figure.update_layout(title={"text": f"Frequency response ({quantity}) from the {source}, "
+                                        f"{delays}"},
+                         legend={"title": {"text": "output [unit of H]"}})
+    return figure
+
+
+# --- random response ------------------------------------------------------------------------
+
+def _responses(responses: Any, key: str = "responses") -> dict[str, RandomResponse]:
+    allowed = "a RandomResponse or a non-empty mapping of labels to RandomResponse"
+    if isinstance(responses, RandomResponse):
+        return {"": responses}
+    if not isinstance(responses, Mapping) or not responses:
+        raise ParameterError(key, type(responses).__name__, allowed)
+    out: dict[str, RandomResponse] = {}
+    for label, response in responses.items():
+        if not isinstance(response, RandomResponse):
+            raise ParameterError(f"{key}[{label!r}]", type(response).__name__, allowed)
+        out[str(label)] = response
+    return out
+
+
+def _common_names(responses: Mapping[str, RandomResponse], names: Any,
+                  key: str = "names") -> list[str]:
+    first = next(iter(responses.values()))
+    chosen = _select(first.names, names, key)
+    for label, response in responses.items():
+        for name in chosen:
+            if name not in response.names:
+                raise ParameterError(key, name, f"an output of every response ({label!r} has "
+                                                f"{list(response.names)})")
+            unit = response.units[response.names.index(name)]
+            if unit != first.units[first.names.index(name)]:
+                raise ParameterError("responses", label,
+                                     f"responses giving {name!r} in one unit")
+    return chosen
+
+
+def _unit_of(response: RandomResponse, name: str) -> str:
+    return response.units[response.names.index(name)]
+
+
+def _rms_text(value: float, unit: str) -> str:
+    return "r.m.s. inf (not finite under white noise)" if math.isinf(value) else \
+        f"r.m.s. {value:.4g} {unit}"
+
+
+def _random_title(responses: Mapping[str, RandomResponse]) -> str:
+    first = next(iter(responses.values()))
+    if len(responses) == 1:
+        phase = ", axles in phase" if first.in_phase else ""
+        return (f"Output PSDs (one-sided), {first.spectrum_name}, {_speed_text(first.speed)}, "
+                f"{first.method} method{phase}; r.m.s. over {first.band_hz[0]:.3g} to "
+                f"{first.band_hz[1]:.3g} Hz")
+    spectra = sorted({r.spectrum_name for r in responses.values()})
+    return f"Output PSDs (one-sided), {', '.join(spectra)}: {', '.join(responses)}"
+
+
+def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
+             names: Sequence[str] | str | None = None, per: str = "hz", log_x: bool = True,
+             log_y: bool = True) -> go.Figure:
+    """One-sided power spectral densities of the outputs, with their r.m.s. in the legend.
+
+    Parameters
+    ----------
+    responses : RandomResponse or mapping of str to RandomResponse
+        From :func:`coach_model.response.random.random_response`; a mapping (e.g.
+        ``{"exact": r1, "modal (thesis)": r2}``) draws several on the same axes, one line style
+        per response, one colour per output.
+    names : str or sequence of str, optional
+        Outputs to draw (among every response's names). Default: all of the first response's.
+    per : {"hz", "rad/s"}, optional
+        ``"hz"`` (default): x ``frequencies_hz`` [Hz], y ``psd_per_hz`` [unit^2/Hz];
+        ``"rad/s"``: x ``angular_frequencies`` [rad/s], y ``psd`` [unit^2/(rad/s)].
+    log_x, log_y : bool, optional
+        Logarithmic axes. Default True.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` per (response, output), named with the response's label, the output and
+        its r.m.s. (``RandomResponse.rms`` [unit]); one panel per unit.
+
+    Raises
+    ------
+    ParameterError
+        For bad ``responses``, ``names``, ``per``, ``log_x`` or ``log_y``.
+    """
+    cases = _responses(responses)
+    if per not in ("hz", "rad/s"):
+        raise ParameterError("per", per, "'hz' (unit^2/Hz) or 'rad/s' (unit^2/(rad/s))")
+    log_x, log_y = _check_bool("log_x", log_x), _check_bool("log_y", log_y)
+    chosen = _common_names(cases, names)
+    first = next(iter(cases.values()))
+    distinct, rows = _panels([_unit_of(first, name) for name in chosen])
+    per_text = "Hz" if per == "hz" else "(rad/s)"
+    figure = _figure(len(distinct))
+    for j, (label, response) in enumerate(cases.items()):
+        x = response.frequencies_hz if per == "hz" else response.angular_frequencies
+        psd = response.psd_per_hz if per == "hz" else response.psd
+        for i, (name, row) in enumerate(zip(chosen, rows, strict=True)):
+            k = response.names.index(name)
+            unit = response.units[k]
+            prefix = f"{label}: " if label else ""
+            trace = go.Scatter(x=x, y=psd[:, k], mode="lines",
+                               name=f"{prefix}{name}, {_rms_text(float(response.rms[k]), unit)}",
+                               line={"color": _COLOURS[i % len(_COLOURS)],
+                                     "dash": _DASHES[j % len(_DASHES)]})
+            _add(figure, trace, row, len(distinct))
+    x_title = "frequency [Hz]" if per == "hz" else "angular frequency [rad/s]"
+    y_titles = [f"one-sided PSD [{squared_unit(unit)}/{per_text}]" for unit in distinct]
+    _axes(figure, len(distinct), x_title=x_title, y_titles=y_titles, log_x=log_x, log_y=log_y)
+    figure.update_layout(title={"text": _random_title(cases)},
+                         legend={"title": {"text": "output, r.m.s."}})
+    return figure
+
+
+def _finite_array(key: str, value: Any, *, ndim: int, positive: bool, unit: str
+                  ) -> NDArray[np.float64]:
+    bound = "> 0" if positive else ">= 0"
+    allowed = f"a {ndim}-D non-empty array of finite numbers {bound} [{unit}]"
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(key, value, allowed) from None
+    if array.ndim != ndim or array.size == 0 or not np.all(np.isfinite(array)):
+        raise ParameterError(key, value, allowed)
+    low = array <= 0.0 if positive else array < 0.0
+    if np.any(low):
+        raise ParameterError(key, float(array[low][0]), allowed)
+    return array
+
+
+def _names_and_units(names: Any, units: Any, count: int) -> tuple[list[str], list[str]]:
+    for key, value in (("names", names), ("units", units)):
+        if (isinstance(value, str) or not isinstance(value, Sequence) or len(value) != count
+                or not all(isinstance(v, str) for v in value)):
+            raise ParameterError(key, value, f"a sequence of {count} strings (one per column "
+                                             "of rms_values)")
+    if len(set(names)) != len(names):
+        raise ParameterError("names", names, "distinct names")
+    return list(names), list(units)
+
+
+def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
+             units: Sequence[str], title: str | None = None) -> go.Figure:
+    """Root-mean-square values against running speed, one line per output.
+
+    Parameters
+    ----------
+    speeds : array_like, shape (n_speed,)
+        Running speeds [m/s], finite and > 0, distinct (drawn in increasing order).
+    rms_values : array_like, shape (n_speed, n_out)
+        r.m.s. of each output at each speed [its unit], finite and >= 0.
+    names : sequence of str, length n_out
+        Output names (legend).
+    units : sequence of str, length n_out
+        Output units; one panel per unit, its y-axis title ``"r.m.s. [unit]"``.
+    title : str, optional
+        Figure title. Default ``"r.m.s. against speed"``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` (lines and markers) per output: x the speed [m/s], y the r.m.s.; the
+        x ticks sit at the speeds and also give km/h (``3.6 v``).
+
+    Raises
+    ------
+    ParameterError
+        For speeds or values not finite / out of range, shapes that do not match, repeated
+        speeds, or names / units of the wrong length.
+    """
+    v = _finite_array("speeds", speeds, ndim=1, positive=True, unit="m/s")
+    values = _finite_array("rms_values", rms_values, ndim=2, positive=False, unit="output unit")
+    if values.shape[0] != v.size:
+        raise ParameterError("rms_values", f"shape {values.shape}",
+                             f"shape ({v.size}, n_out): one row per speed")
+    if np.unique(v).size != v.size:
+        raise ParameterError("speeds", speeds, "distinct speeds [m/s]")
+    if title is not None and not isinstance(title, str):
+        raise ParameterError("title", title, "None or a string")
+    names, units = _names_and_units(names, units, values.shape[1])
+    order = np.argsort(v)
+    v, values = v[order], values[order]
+    distinct, rows = _panels(units)
+    figure = _figure(len(distinct))
+    for i, (name, row) in enumerate(zip(names, rows, strict=True)):
+        trace = go.Scatter(x=v, y=values[:, i], mode="lines+markers", name=name,
+                           line={"color": _COLOURS[i % len(_COLOURS)]})
+        _add(figure, trace, row, len(distinct))
+    _axes(figure, len(distinct), x_title="speed [m/s] (and km/h)",
+          y_titles=[f"r.m.s. [{unit}]" for unit in distinct], log_x=False, log_y=False)
+    ticks = {"tickmode": "array", "tickvals": list(v),
+             "ticktext": [f"{s:g}<br>{KMH_PER_MS * s:.0f} km/h" for s in v]}
+    figure.update_xaxes(**ticks)
+    figure.update_layout(title={"text": title or "r.m.s. against speed"},
+                         legend={"title": {"text": "output"}})
+    return figure
+
+
+def rms_vs_speed_plot(responses: Sequence[RandomResponse], *,
+                      names: Sequence[str] | str | None = None) -> go.Figure:
+    """r.m.s. of the outputs against speed, from random responses computed at several speeds.
+
+    Parameters
+    ----------
+    responses : sequence of RandomResponse
+        One per speed (distinct ``speed``), all with the chosen outputs in the same units.
+    names : str or sequence of str, optional
+        Outputs to draw. Default: all of the first response's.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        As :func:`rms_plot`, with y ``RandomResponse.rms`` [unit] at ``RandomResponse.speed``
+        [m/s].
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``responses`` (empty, not RandomResponse, repeated speeds) or ``names``, or an
+        r.m.s. that is not finite.
+    """
+    if isinstance(responses, RandomResponse | Mapping | str) or not isinstance(responses,
+                                                                               Sequence):
+        raise ParameterError("responses", type(responses).__name__,
+                             "a non-empty sequence of RandomResponse, one per speed")
+    cases = _responses({str(i): r for i, r in enumerate(responses)} or None)
+    chosen = _common_names(cases, names)
+    first = next(iter(cases.values()))
+    speeds = [r.speed for r in cases.values()]
+    values = [[r.rms_of(name) for name in chosen] for r in cases.values()]
+    spectra = sorted({r.spectrum_name for r in cases.values()})
+    methods = sorted({r.method for r in cases.values()})
+    phase = ", axles in phase" if all(r.in_phase for r in cases.values()) else ""
+    title = f"r.m.s. against speed, {', '.join(spectra)}, {', '.join(methods)} method{phase}"
+    return rms_plot(speeds, values, names=chosen, units=[_unit_of(first, n) for n in chosen],
+                    title=title)
+
+
+# --- r.m.s. tables --------------------------------------------------------------------------
+
+def rms_table(responses: RandomResponse | Mapping[str, RandomResponse], *,
+              names: Sequence[str] | str | None = None) -> list[dict[str, Any]]:
+    """The r.m.s. values as rows, one per response (case).
+
+    Parameters
+    ----------
+    responses : RandomResponse or mapping of str to RandomResponse
+        One response, or several keyed by a case label.
+    names : str or sequence of str, optional
+        Outputs (columns). Default: all of the first response's.
+
+    Returns
+    -------
+    list of dict
+        Keys ``"case"`` (label; the spectrum's name for a single response), ``"speed"`` [m/s],
+        ``"method"``, then one key per output name: its r.m.s. [its unit].
+    """
+    cases = _responses(responses)
+    chosen = _common_names(cases, names)
+    rows = []
+    for label, response in cases.items():
+        row: dict[str, Any] = {"case": label or response.spectrum_name,
+                               "speed": response.speed, "method": response.method}
+        row.update({name: response.rms_of(name) for name in chosen})
+        rows.append(row)
+    return rows
+
+
+def _table_cells(responses: Any, names: Any) -> tuple[list[str], list[list[str]]]:
+    cases = _responses(responses)
+    chosen = _common_names(cases, names)
+    first = next(iter(cases.values()))
+    headers = ["case", "speed [m/s]", "method",
+               *(f"{name} [{_unit_of(first, name)}]" for name in chosen)]
+    cells = [[str(row["case"]), f"{row['speed']:g}", str(row["method"]),
+              *(f"{row[name]:.4g}" for name in chosen)]
+             for row in rms_table(cases, names=chosen)]
+    return headers, cells
+
+
+def rms_table_text(responses: RandomResponse | Mapping[str, RandomResponse], *,
+                   names: Sequence[str] | str | None = None) -> str:
+    """The r.m.s. table (:func:`rms_table`) as fixed-width text, one case per line.
+
+    Parameters
+    ----------
+    responses : RandomResponse or mapping of str to RandomResponse
+    names : str or sequence of str, optional
+        Outputs (columns). Default: all of the first response's.
+
+    Returns
+    -------
+    str
+        Header line (units in brackets) then one line per case, r.m.s. to 4 significant digits.
+    """
+    headers, cells = _table_cells(responses, names)
+    widths = [max(len(text) for text in column) for column in zip(headers, *cells, strict=True)]
+
+    def line(values: list[str]) -> str:
+        parts = [value.ljust(width) if i in (0, 2) else value.rjust(width)
+                 for i, (value, width) in enumerate(zip(values, widths, strict=True))]
+        return "  ".join(parts).rstrip()
+
+    return "\n".join([line(headers), *(line(row) for row in cells)])
+
+
+def rms_table_html(responses: RandomResponse | Mapping[str, RandomResponse], *,
+                   names: Sequence[str] | str | None = None) -> str:
+    """The r.m.s. table (:func:`rms_table`) as an HTML ``<table>`` (for an ipywidgets HTML).
+
+    Parameters
+    ----------
+    responses : RandomResponse or mapping of str to RandomResponse
+    names : str or sequence of str, optional
+        Outputs (columns). Default: all of the first response's.
+
+    Returns
+    -------
+    str
+        HTML text, escaped.
+    """
+    headers, cells = _table_cells(responses, names)
+    head = "".join(f"<th>{html.escape(text)}</th>" for text in headers)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(text)}</td>" for text in row) + "</tr>"
+                   for row in cells)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+# --- time histories -------------------------------------------------------------------------
+
+def _time_title(response: TimeResponse) -> str:
+    amplitude = getattr(response, "amplitude", None)
+    if amplitude is None:
+        return "Time response to the track profile"
+    if response.speed is None:
+        case = "all axles in phase"
+    else:
+        case = f"travelling wave of {response.wavelength:g} m at {_speed_text(response.speed)}"
+    damping = "" if response.damped else ", undamped system"
+    return (f"Transient harmonic response, a = {amplitude:g} m, f = {response.frequency_hz:g} Hz,"
+            f" {case}{damping}, from rest at t = 0")
+
+
+def time_history_plot(response: TimeResponse, *, names: Sequence[str] | str | None = None,
+                      quantity: str = "acceleration", show_track: bool = False) -> go.Figure:
+    """Time histories of a time (or transient harmonic) response.
+
+    Parameters
+    ----------
+    response : TimeResponse or HarmonicResponse
+        From :func:`coach_model.response.time_response.time_response` or
+        :func:`coach_model.response.harmonic.harmonic_response`.
+    names : str or sequence of str, optional
+        Named outputs to draw, among those the response computed (``response.outputs``).
+        Default None: the body at ``response.positions`` and the seat (when the model has one),
+        as ``quantity``.
+    quantity : {"acceleration", "displacement"}, optional
+        For the default traces: ``body_acceleration`` / ``seat_acceleration`` [m/s^2] (default)
+        or ``body_displacement`` / ``seat_displacement`` [m]. Ignored when ``names`` is given.
+    show_track : bool, optional
+        Also draw the track profile under each axle, ``response.track_displacement`` [m].
+        Default False.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` per quantity drawn: x ``response.time`` [s], y the stored values; one
+        panel per unit.
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``response``, ``names`` (not computed), ``quantity`` or ``show_track``.
+    """
+    if not isinstance(response, TimeResponse):
+        raise ParameterError("response", type(response).__name__,
+                             "a TimeResponse or HarmonicResponse (coach_model.response)")
+    if quantity not in ("acceleration", "displacement"):
+        raise ParameterError("quantity", quantity, "'acceleration' or 'displacement'")
+    show_track = _check_bool("show_track", show_track)
+    series: list[tuple[str, str, NDArray[np.float64]]] = []
+    if names is None:
+        body = response.body_acceleration if quantity == "acceleration" else \
+            response.body_displacement
+        seat = response.seat_acceleration if quantity == "acceleration" else \
+            response.seat_displacement
+        unit = "m/s^2" if quantity == "acceleration" else "m"
+        for j, x in enumerate(response.positions):
+            series.append((f"body {quantity} at x = {x:g} m", unit, body[:, j]))
+        if seat is not None:
+            series.append((f"seat {quantity}", unit, seat))
+    else:
+        available = () if response.outputs is None else response.outputs.names
+        for name in _select(available, names):
+            k = available.index(name)
+            series.append((name, response.outputs.units[k], response.output_values[:, k]))
+    if show_track:
+        for i in range(response.track_displacement.shape[1]):
+            series.append((f"track under axle {i + 1}", "m", response.track_displacement[:, i]))
+    distinct, rows = _panels([unit for _name, unit, _y in series])
+    figure = _figure(len(distinct))
+    for i, ((name, unit, y), row) in enumerate(zip(series, rows, strict=True)):
+        trace = go.Scatter(x=response.time, y=y, mode="lines", name=f"{name} [{unit}]",
+                           line={"color": _COLOURS[i % len(_COLOURS)]})
+        _add(figure, trace, row, len(distinct))
+    kinds = {"m/s^2": "acceleration", "m": "displacement"} if names is None else {}
+    y_titles = [f"{kinds.get(u, 'output')} [{u}]" for u in distinct]
+    _axes(figure, len(distinct), x_title="time [s]", y_titles=y_titles, log_x=False,
+          log_y=False)
+    figure.update_layout(title={"text": _time_title(response)},
+                         legend={"title": {"text": "quantity [unit]"}})
+    return figure
+
+
+# --- track spectra --------------------------------------------------------------------------
+
+def _spectra(spectra: Any) -> dict[str, TrackSpectrum]:
+    allowed = "a TrackSpectrum, or a non-empty sequence or mapping of TrackSpectrum"
+    if isinstance(spectra, TrackSpectrum):
+        return {spectra.name: spectra}
+    if isinstance(spectra, Mapping):
+        items = list(spectra.items())
+    elif isinstance(spectra, Sequence) and not isinstance(spectra, str):
+        items = [(getattr(s, "name", str(i)), s) for i, s in enumerate(spectra)]
+    else:
+        raise ParameterError("spectra", type(spectra).__name__, allowed)
+    if not items:
+        raise ParameterError("spectra", spectra, allowed)
+    out: dict[str, TrackSpectrum] = {}
+    for label, spectrum in items:
+        if not isinstance(spectrum, TrackSpectrum):
+            raise ParameterError("spectra", type(spectrum).__name__, allowed)
+        out[str(label)] = spectrum
+    return out
+
+
+def _finite_validity(spectrum: TrackSpectrum) -> tuple[float, float] | None:
+    low, high = spectrum.wavelength_range
+    if low > 0.0 and math.isfinite(high):
+        return float(low), float(high)
+    return None
+
+
+def _wavelength_range(value: Any, spectra: Mapping[str, TrackSpectrum]) -> tuple[float, float]:
+    if value is None:
+        bands = [b for b in (_finite_validity(s) for s in spectra.values()) if b is not None]
+        if not bands:
+            return DEFAULT_WAVELENGTH_RANGE
+        return min(b[0] for b in bands) / 1.5, max(b[1] for b in bands) * 1.5
+    allowed = "None or (shortest, longest) wavelength [m], 0 < shortest < longest, finite"
+    try:
+        low, high = (float(x) for x in value)
+    except (TypeError, ValueError):
+        raise ParameterError("wavelength_range", value, allowed) from None
+    if not (math.isfinite(low) and math.isfinite(high) and 0.0 < low < high):
+        raise ParameterError("wavelength_range", value, allowed)
+    return low, high
+
+
+def track_spectrum_plot(spectra: TrackSpectrum | Sequence[TrackSpectrum]
+                        | Mapping[str, TrackSpectrum], *,
+                        wavelength_range: tuple[float, float] | None = None,
+                        n_points: int = 400) -> go.Figure:
+    """One-sided spatial PSDs of track irregularity against wavenumber, validity band shaded.
+
+    Parameters
+    ----------
+    spectra : TrackSpectrum, or a sequence or mapping (label -> spectrum) of them
+        E.g. ``coach_model.track.track_spectrum("FRA4")``. A white-noise FORCE spectrum has no
+        spatial form and is refused by the spectrum (ParameterError, key ``kind``).
+    wavelength_range : (float, float), optional
+        (shortest, longest) wavelength plotted [m]. Default: the spectra's finite stated
+        validity widened by 1.5 at both ends, or 1 to 1000 m when none is finite.
+    n_points : int, optional
+        Log-spaced wavenumbers, 2 to 100001. Default 400.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` per spectrum: x the wavenumber ``Omega`` [rad/m] from
+        ``2 pi / longest`` to ``2 pi / shortest`` (log), y ``spectrum.spatial_psd(Omega)``
+        [m^2/(rad/m)], one-sided. Each distinct finite stated validity
+        (``spectrum.wavelength_range``) is a shaded band (a layout shape from
+        ``2 pi / longest`` to ``2 pi / shortest`` valid wavelength [rad/m]); spectra with an
+        unbounded range (German) have none.
+
+    Raises
+    ------
+    ParameterError
+        For bad ``spectra``, ``wavelength_range`` or ``n_points``.
+    """
+    cases = _spectra(spectra)
+    low, high = _wavelength_range(wavelength_range, cases)
+    if (isinstance(n_points, bool | np.bool_) or not isinstance(n_points, numbers.Integral)
+            or not 2 <= n_points <= _MAX_POINTS):
+        raise ParameterError("n_points", n_points, f"an integer, 2 <= n_points <= {_MAX_POINTS}")
+    wavenumber = np.geomspace(2.0 * math.pi / high, 2.0 * math.pi / low, int(n_points))
+    figure = go.Figure()
+    for i, (label, spectrum) in enumerate(cases.items()):
+        figure.add_trace(go.Scatter(x=wavenumber, y=spectrum.spatial_psd(wavenumber),
+                                    mode="lines", name=label,
+                                    line={"color": _COLOURS[i % len(_COLOURS)]}))
+    bands: list[tuple[float, float]] = []
+    for spectrum in cases.values():
+        band = _finite_validity(spectrum)
+        if band is not None and band not in bands:
+            bands.append(band)
+    shapes = [{"type": "rect", "xref": "x", "yref": "paper", "x0": 2.0 * math.pi / b[1],
+               "x1": 2.0 * math.pi / b[0], "y0": 0.0, "y1": 1.0, "fillcolor": "lightgreen",
+               "opacity": 0.2, "line": {"width": 0}, "layer": "below"} for b in bands]
+    note = "; ".join(f"shaded: stated validity {b[0]:g} to {b[1]:g} m "
+                     f"({2 * math.pi / b[1]:.4g} to {2 * math.pi / b[0]:.4g} rad/m)"
+                     for b in bands) or "no finite stated validity band"
+    figure.update_layout(
+        title={"text": "Track irregularity spectra (one-sided, per rad/m)"},
+        xaxis={"title": {"text": "wavenumber Ω = 2π / wavelength [rad/m]"}, "type": "log"},
+        yaxis={"title": {"text": "one-sided spatial PSD [m^2/(rad/m)]"}, "type": "log"},
+        shapes=shapes,
+        annotations=[{"xref": "paper", "yref": "paper", "x": 0.0, "y": -0.18, "text": note,
+                      "showarrow": False, "xanchor": "left"}],
+        legend={"title": {"text": "spectrum"}},
+        template="plotly_white",
+    )
+    return figure
+
+
+# --- live figures -----------------------------------------------------------------------------
+
+def refresh_figure(figure: go.Figure, new: go.Figure) -> go.Figure:
+    """Copy a freshly built figure into an existing one (e.g. a ``FigureWidget``), in place.
+
+    For a slider callback: rebuild with the plot function, then refresh the figure on screen.
+    The traces take the new data, names and axes; surplus traces are hidden and missing ones
+    added; the layout is updated. The result shows what ``new`` shows.
+
+    Parameters
+    ----------
+    figure : plotly.graph_objects.Figure or FigureWidget
+        The figure to update (built by the same plot function, so that its panels match).
+    new : plotly.graph_objects.Figure
+        The figure to show.
+
+    Returns
+    -------
+    The same ``figure``, updated.
+
+    Raises
+    ------
+    ParameterError
+        When either is not a plotly figure.
+    """
+    for key, value in (("figure", figure), ("new", new)):
+        if not isinstance(value, go.Figure | go.FigureWidget):
+            raise ParameterError(key, type(value).__name__, "a plotly Figure or FigureWidget")
+    existing = len(figure.data)
+    with figure.batch_update():
+        for i, trace in enumerate(figure.data):
+            if i < len(new.data):
+                data = new.data[i].to_plotly_json()
+                data.pop("type", None)
+                data.pop("uid", None)
+                trace.update(visible=True, **data)
+            else:
+                trace.update(visible=False)
+        figure.layout.update(new.layout.to_plotly_json())
+    if len(new.data) > existing:
+        figure.add_traces(list(new.data[existing:]))
+    return figure
