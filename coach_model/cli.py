@@ -2,6 +2,8 @@
 
 ``coach-model modes PARAMS.json [--body beam|lumped] [--elements N] [--no-seat] [--damped]
 [--json]`` prints the coach's natural modes as a table, or as one JSON object with ``--json``.
+``coach-model ride PARAMS.json --speed V [--track NAME] [--outputs ...] [--method exact|modal]
+[--body ...] [--elements N] [--no-seat] [--json]`` prints the r.m.s. response on a random track.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 Bad input (a missing file, invalid JSON, a parameter out of range, a bad option) exits with
@@ -22,6 +24,8 @@ from .modal import damped_modes, undamped_modes
 from .model import build_model
 from .parameters import CoachParameters
 from .presets import PRESETS, preset
+from .response.random import random_response
+from .track.spectra import track_spectrum
 
 __all__ = ["main"]
 
@@ -45,6 +49,24 @@ def _parser() -> argparse.ArgumentParser:
     modes.add_argument("--damped", action="store_true",
                        help="complex modes of the damped coach (first-order form)")
     modes.add_argument("--json", action="store_true", help="print one JSON object")
+    ride = sub.add_parser("ride", help="r.m.s. response of a coach on a random track")
+    ride.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
+    ride.add_argument("--speed", type=float, required=True, metavar="V",
+                      help="running speed [m/s], > 0")
+    ride.add_argument("--track", default="german_low", metavar="NAME",
+                      help="track spectrum: FRA1 .. FRA6, german_low, german_high "
+                           "(default: german_low)")
+    ride.add_argument("--outputs", nargs="+", metavar="NAME", default=None,
+                      help="output names (default: body acceleration at the leading end, "
+                           "centre and trailing end, seat acceleration)")
+    ride.add_argument("--method", choices=("exact", "modal"), default="exact",
+                      help="exact (complex modes) or the thesis's modal method")
+    ride.add_argument("--body", choices=("beam", "lumped"), default="beam",
+                      help="flexible finite-element or rigid car body (default: beam)")
+    ride.add_argument("--elements", type=int, default=7, metavar="N",
+                      help="number of beam elements, 1 to 500 (default: 7)")
+    ride.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
+    ride.add_argument("--json", action="store_true", help="print one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -74,6 +96,35 @@ def _modes_result(args: argparse.Namespace) -> dict[str, Any]:
     result["first_bending_passed"] = check.passed
     result["_check"] = str(check)
     return result
+
+
+def _ride_result(args: argparse.Namespace) -> dict[str, Any]:
+    params = CoachParameters.from_json(args.params)
+    model = build_model(params, body=args.body, n_elements=args.elements,
+                        seat=not args.no_seat)
+    outputs = args.outputs
+    if outputs is None:
+        L = params.body_length
+        outputs = [f"body_acceleration@{x:g}" for x in (0.0, L / 2, L)]
+        if model.has_seat:
+            outputs.append("seat_acceleration")
+    response = random_response(model, track_spectrum(args.track), outputs, speed=args.speed,
+                               method=args.method)
+    return {"body": model.body, "n_dof": model.n_dof, "speed": response.speed,
+            "track": response.spectrum_name, "method": response.method,
+            "band_hz": list(response.band_hz), "names": list(response.names),
+            "units": list(response.units), "rms": response.rms.tolist()}
+
+
+def _ride_table(result: dict[str, Any]) -> str:
+    low, high = result["band_hz"]
+    lines = [f"r.m.s. response of the {result['body']} model ({result['n_dof']} DOF) at "
+             f"{result['speed']:g} m/s on {result['track']}, {result['method']} method, "
+             f"{low:.3g} to {high:.3g} Hz (unweighted)"]
+    width = max(len(name) for name in result["names"])
+    for name, unit, rms in zip(result["names"], result["units"], result["rms"], strict=True):
+        lines.append(f"  {name:<{width}}  {rms:.6g} {unit}")
+    return "\n".join(lines)
 
 
 def _table(result: dict[str, Any]) -> str:
@@ -123,6 +174,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                 params.to_json(args.output)
             else:
                 sys.stdout.write(text)
+            return 0
+        if args.command == "ride":
+            result = _ride_result(args)
+            if args.json:
+                sys.stdout.write(json.dumps(result) + "\n")
+            else:
+                sys.stdout.write(_ride_table(result) + "\n")
             return 0
         result = _modes_result(args)
     except (CoachModelError, OSError) as exc:

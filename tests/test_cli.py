@@ -185,3 +185,63 @@ def test_subprocess_module_and_script(tmp_path):
     assert bad.returncode == 2
     assert bad.stdout == ""
     assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
+
+
+def test_ride_json_matches_an_independent_single_dof_reading(capsys, tmp_path):
+    """`ride` on FRA class 5 track: the JSON r.m.s. equals a direct spectral integral.
+
+    The oracle integrates |H|^2 S over the reported band with H from a dense solve of
+    (K - w^2 M + j w C) X = (Ku + j w Cu) U at the axle delays (independent of the modal code).
+    """
+    from scipy.integrate import quad
+
+    from coach_model import build_model
+    from coach_model.track import FRASpectrum
+
+    params = presets.modern_coach()
+    path = tmp_path / "coach.json"
+    params.to_json(path)
+    status, out, _ = run(capsys, ["ride", path, "--speed", 30, "--track", "FRA5", "--body",
+                                  "lumped", "--outputs", "body_acceleration@12.5", "--json"])
+    assert status == 0
+    result = json.loads(out)
+    model = build_model(params, body="lumped")
+    x = np.asarray(model.axle_positions)
+    delays = (x - x[0]) / 30.0
+    weights = model.body_displacement_matrix(12.5)[0]
+    spectrum = FRASpectrum(5)
+
+    def integrand(w):
+        D = model.K - w**2 * model.M + 1j * w * model.C
+        F = (model.track_displacement_input + 1j * w * model.track_velocity_input) @ np.exp(
+            -1j * w * delays)
+        h = -(w**2) * (weights @ np.linalg.solve(D, F))
+        return abs(h) ** 2 * spectrum.temporal_psd(w, speed=30.0)
+
+    low, high = (2 * np.pi * f for f in result["band_hz"])
+    breaks = [2 * np.pi * f for f in (1.0, 1.4, 7.4, 11.6) if low < 2 * np.pi * f < high]
+    mean_square = quad(integrand, low, high, points=breaks, limit=400, epsrel=1e-9)[0]
+    assert result["names"] == ["body_acceleration@12.5"]
+    assert result["units"] == ["m/s^2"]
+    np.testing.assert_allclose(result["rms"][0], np.sqrt(mean_square), rtol=1e-5)
+
+
+def test_ride_table_lists_the_default_outputs(capsys, params_file):
+    status, out, _ = run(capsys, ["ride", params_file, "--speed", 44.4])
+    assert status == 0
+    for name in ("body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25",
+                 "seat_acceleration"):
+        assert name in out
+    assert "m/s^2" in out
+
+
+@pytest.mark.parametrize("argv", [
+    ["--speed", "-3"],
+    ["--speed", "30", "--track", "FRA9"],
+    ["--speed", "30", "--outputs", "body_acceleration@40"],
+    ["--speed", "30", "--method", "fast"],
+    [],
+])
+def test_ride_bad_input(capsys, params_file, argv):
+    status, out, err = run(capsys, ["ride", params_file, *argv])
+    assert_one_line_error(status, out, err)
