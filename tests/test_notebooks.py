@@ -77,3 +77,54 @@ def test_modal_notebook_refuses_bad_parameter(tmp_path):
     assert failure.value.ename == "ParameterError"
     assert "n_elements = 0" in failure.value.evalue
     assert "1 <= n_elements <= 500" in failure.value.evalue
+
+
+# --- 02_ride_response.ipynb --------------------------------------------------------------------
+# Oracles: the DOF count 2 (N + 1) + 4 + 4 + 1 shows that n_elements reaches the model; the speed
+# printed in km/h is 3.6 times the injected m/s; the injected track class and outputs are named
+# in the printed tables; nine static figures are made; a bad speed or track stops the run with
+# the package's ParameterError naming the value and the allowed range.
+
+RIDE = NOTEBOOKS / "02_ride_response.ipynb"
+
+
+def _run_ride(tmp_path: Path, name: str, **parameters):
+    output = tmp_path / name
+    papermill.execute_notebook(
+        str(RIDE), str(output), parameters={"interactive": False, **parameters},
+        kernel_name="python3", progress_bar=False, log_output=False, cwd=str(NOTEBOOKS),
+        store_widget_state=False)
+    return nbformat.read(output, as_version=4)
+
+
+@pytest.mark.slow
+def test_ride_notebook_runs_with_overrides(tmp_path):
+    n, speed = 10, 30.0
+    outputs = ["body_acceleration@6.25", "seat_acceleration", "secondary_deflection_2"]
+    notebook = _run_ride(tmp_path, "ride.ipynb", speed=speed, track="FRA4", n_elements=n,
+                         outputs=outputs, speeds=[20.0, 40.0])
+    text = _stdout(notebook)
+    assert f"{n} elements, seat True: {2 * (n + 1) + 4 + 4 + 1} DOFs" in text
+    assert f"v = {speed:g} m/s ({3.6 * speed:.0f} km/h)" in text
+    assert "US FRA class 4" in text and "FRA class 4" in text
+    assert "outputs: " + ", ".join(outputs) in text
+    assert "body_acceleration@6.25 [m/s^2]" in text and "secondary_deflection_2 [m]" in text
+    assert "20 m/s" in text and "40 m/s" in text and "60 m/s" not in text
+    assert "modal_coupling = " in text
+    assert "interactive section skipped" in text
+    figures = [output for cell in notebook.cells for output in cell.get("outputs", [])
+               if "application/vnd.plotly.v1+json" in output.get("data", {})]
+    assert len(figures) == 9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("parameters, message", [
+    ({"speed": -5}, ["speed = -5", "> 0 m/s"]),
+    ({"track": "FRA9"}, ["'FRA9'", "FRA1, FRA2, FRA3, FRA4, FRA5, FRA6, german_low"]),
+])
+def test_ride_notebook_refuses_bad_parameter(tmp_path, parameters, message):
+    with pytest.raises(papermill.PapermillExecutionError) as failure:
+        _run_ride(tmp_path, "bad.ipynb", **parameters)
+    assert failure.value.ename == "ParameterError"
+    for part in message:
+        assert part in failure.value.evalue

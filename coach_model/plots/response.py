@@ -776,7 +776,10 @@ def refresh_figure(figure: go.Figure, new: go.Figure) -> go.Figure:
                 trace.update(visible=True, **data)
             else:
                 trace.update(visible=False)
-        figure.layout.update(new.layout.to_plotly_json())
+        layout = new.layout.to_plotly_json()
+        if figure.layout.template == new.layout.template:
+            layout.pop("template", None)  # re-validating an unchanged template is the slow part
+        figure.layout.update(layout)
     if len(new.data) > existing:
         figure.add_traces(list(new.data[existing:]))
     return figure
