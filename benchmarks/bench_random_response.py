@@ -14,6 +14,15 @@ Run: ``/work/venv/bin/python benchmarks/bench_random_response.py``
 
 from __future__ import annotations
 
+import os
+
+# The dense problems here (25 DOF, 50 states) are too small to gain from BLAS threads; on a small
+# shared machine the threads only contend (seen here: 2 cores, 2x slower threaded). Every
+# contender in this script runs under the same setting, so the ratios compare algorithms. Set the
+# variable yourself to override.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 import statistics
 import timeit
 
