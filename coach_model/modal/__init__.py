@@ -1,7 +1,7 @@
 """Modal analysis: undamped (real) and damped (complex, first-order) modes, and their names."""
 
 from .classify import ENERGY_GROUPS, energy_fractions, mode_labels
-from .modes import DampedModes, UndampedModes, damped_modes, state_matrix, undamped_modes
+from .modes import DampedModes, UndampedModes, damped_modes, modes_of, state_matrix, undamped_modes
 
 __all__ = [
     "ENERGY_GROUPS",
@@ -10,6 +10,7 @@ __all__ = [
     "damped_modes",
     "energy_fractions",
     "mode_labels",
+    "modes_of",
     "state_matrix",
     "undamped_modes",
 ]

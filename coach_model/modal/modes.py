@@ -26,10 +26,11 @@ import scipy.linalg
 import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from .classify import energy_fractions, mode_labels
 
-__all__ = ["DampedModes", "UndampedModes", "damped_modes", "undamped_modes"]
+__all__ = ["DampedModes", "UndampedModes", "damped_modes", "modes_of", "undamped_modes"]
 
 TWO_PI = 2.0 * np.pi
 
@@ -281,3 +282,31 @@ def damped_modes(model: CoachModel) -> DampedModes:
         array.setflags(write=False)
     return DampedModes(model=model, eigenvalues=eigenvalues, state_shapes=vectors,
                        mode_indices=modes)
+
+
+def modes_of(model: CoachModel, modes: object, *, damped: bool) -> UndampedModes | DampedModes:
+    """The modes of ``model``: computed when ``modes`` is None, else checked to belong to it.
+
+    Analyses take precomputed modes so that a slider or a sweep computes them once.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model analysed.
+    modes : UndampedModes, DampedModes or None
+        Precomputed modes, or None.
+    damped : bool
+        True for the complex modes (:func:`damped_modes`), False for the real ones
+        (:func:`undamped_modes`).
+
+    Returns
+    -------
+    UndampedModes or DampedModes
+    """
+    kind, compute = (DampedModes, damped_modes) if damped else (UndampedModes, undamped_modes)
+    if modes is None:
+        return compute(model)
+    if not isinstance(modes, kind) or modes.model is not model:
+        raise ParameterError("modes", type(modes).__name__,
+                             f"None or coach_model.{compute.__name__}(model) of this very model")
+    return modes

@@ -50,7 +50,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, damped_modes
+from ..modal.modes import DampedModes, modes_of
 from ..model.assembly import CoachModel
 from .outputs import OutputSet, output_set
 from .track_input import axle_phase_factors, check_speed
@@ -228,16 +228,6 @@ def as_output_set(model: CoachModel, outputs: str | Sequence[str] | OutputSet) -
                                  f"with {outputs.dof_weights.shape[1]}")
         return outputs
     return output_set(model, outputs)
-
-
-def check_damped_modes(model: CoachModel, modes: DampedModes | None) -> DampedModes:
-    """``damped_modes(model)``, or the given modes after checking they belong to ``model``."""
-    if modes is None:
-        return damped_modes(model)
-    if not isinstance(modes, DampedModes) or modes.model is not model:
-        raise ParameterError("modes", type(modes).__name__,
-                             "None or coach_model.damped_modes(model) of this very model")
-    return modes
 
 
 def _check_input(input: object) -> str:
@@ -484,7 +474,7 @@ def frequency_response(model: CoachModel, frequencies_hz: ArrayLike,
         raise ParameterError("per_axle", per_axle, "True or False")
     kind = _check_input(input)
     out = as_output_set(model, outputs)
-    expansion = state_expansion(model, out, check_damped_modes(model, modes), kind)
+    expansion = state_expansion(model, out, modes_of(model, modes, damped=True), kind)
     omega = TWO_PI * f
     if v is None:
         phase = np.ones((f.size, 4), dtype=complex)

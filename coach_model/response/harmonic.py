@@ -51,20 +51,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, UndampedModes
+from ..modal.modes import DampedModes, UndampedModes, modes_of
 from ..model.assembly import CoachModel
 from .time_response import (
     TimeResponse,
     _accelerations,
     _build,
-    _check_damped_modes,
     _check_model,
     _check_outputs,
     _check_positions,
     _check_real,
     _check_state,
     _check_time,
-    _check_undamped_modes,
     _half_modes,
     _mass_solve,
     _phi_functions,
@@ -357,7 +355,7 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
     minv = _mass_solve(model, damped=damped)
 
     if damped:
-        lam, right, left = _half_modes(_check_damped_modes(model, modes))
+        lam, right, left = _half_modes(modes_of(model, modes, damped=True))
         beta0 = left[:, n:] @ minv["Ku"]  # (m, 4)
         beta1 = left[:, n:] @ minv["Cu"]
         # a sin = a (e^{jwt} - e^{-jwt}) / 2j ; a w cos = a w (e^{jwt} + e^{-jwt}) / 2
@@ -366,7 +364,7 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
         eta0 = left @ np.concatenate([z0, v0])
         R = right
     else:
-        undamped = _check_undamped_modes(model, modes)
+        undamped = modes_of(model, modes, damped=False)
         w = np.asarray(undamped.angular_frequencies)
         phi = np.asarray(undamped.shapes)
         gamma = phi.T @ model.track_displacement_input  # (n, 4) modal force per metre

@@ -68,7 +68,7 @@ import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, UndampedModes, undamped_modes
+from ..modal.modes import DampedModes, UndampedModes, modes_of
 from ..model.assembly import CoachModel
 from ..track.spectra import TrackSpectrum, WhiteNoiseSpectrum
 from .frequency import (
@@ -76,7 +76,6 @@ from .frequency import (
     PoleExpansion,
     _powers,
     as_output_set,
-    check_damped_modes,
     check_frequencies,
     state_expansion,
     wheel_force_input,
@@ -278,7 +277,7 @@ def modal_damping_coupling(model: CoachModel, modes: UndampedModes | None = None
         ``max_{r != s} |D_rs| / sqrt(D_rr D_ss)`` with ``D = Phi^T C Phi`` [-]; 0 for
         proportional damping (``inf`` when an off-diagonal term couples an undamped mode).
     """
-    modes = _check_undamped(model, modes)
+    modes = modes_of(model, modes, damped=False)
     return _coupling(modes.shapes.T @ model.C @ modes.shapes)
 
 
@@ -291,16 +290,6 @@ def _coupling(D: NDArray[np.float64]) -> float:
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(off == 0.0, 0.0, off / norm)
     return float(ratio.max(initial=0.0))
-
-
-def _check_undamped(model: CoachModel, modes: object) -> UndampedModes:
-    if modes is None:
-        return undamped_modes(model)
-    if not isinstance(modes, UndampedModes) or modes.model is not model:
-        raise ParameterError("modes", type(modes).__name__,
-                             "None or coach_model.undamped_modes(model) of this very model "
-                             "(method='modal')")
-    return modes
 
 
 def _modal_system(model: CoachModel, outputs: OutputSet, modes: UndampedModes,
@@ -542,12 +531,12 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
 
     coupling: float | None = None
     if method == "exact":
-        damped = check_damped_modes(model, modes)  # type: ignore[arg-type]
+        damped = modes_of(model, modes, damped=True)  # type: ignore[arg-type]
         expansion = state_expansion(model, out, damped, "force" if force else "track")
         evaluator = expansion.evaluate
         poles = expansion.poles
     else:
-        system, coupling = _modal_system(model, out, _check_undamped(model, modes), force)
+        system, coupling = _modal_system(model, out, modes_of(model, modes, damped=False), force)
         evaluator = system.evaluate
         expansion = None
         poles = np.concatenate(system.poles())

@@ -51,8 +51,9 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import real_number
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, UndampedModes, damped_modes, undamped_modes
+from ..modal.modes import DampedModes, modes_of
 from ..model.assembly import CoachModel
 from .outputs import OutputSet, output_set
 
@@ -152,13 +153,7 @@ def _check_time(time: ArrayLike, *, nonnegative: bool, minimum_size: int = 1
 
 
 def _check_real(value: object, name: str, *, positive: bool, unit: str) -> float:
-    allowed = f"a finite number{' > 0' if positive else ''} [{unit}]"
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ParameterError(name, value, allowed)
-    number = float(value)
-    if not math.isfinite(number) or (positive and number <= 0.0):
-        raise ParameterError(name, value, allowed)
-    return number
+    return real_number(name, value, unit=unit, positive=positive)
 
 
 def _check_state(value: ArrayLike | None, n: int, name: str) -> NDArray[np.float64]:
@@ -198,25 +193,6 @@ def _check_outputs(model: CoachModel, outputs: str | Sequence[str] | None) -> Ou
     if outputs is None:
         return None
     return output_set(model, outputs)
-
-
-def _check_damped_modes(model: CoachModel, modes: object) -> DampedModes:
-    if modes is None:
-        return damped_modes(model)
-    if not isinstance(modes, DampedModes) or modes.model is not model:
-        raise ParameterError("modes", type(modes).__name__,
-                             "None or the DampedModes of this very model (damped_modes(model))")
-    return modes
-
-
-def _check_undamped_modes(model: CoachModel, modes: object) -> UndampedModes:
-    if modes is None:
-        return undamped_modes(model)
-    if not isinstance(modes, UndampedModes) or modes.model is not model:
-        raise ParameterError("modes", type(modes).__name__,
-                             "None or the UndampedModes of this very model "
-                             "(undamped_modes(model)), with damped=False")
-    return modes
 
 
 def _mass_solve(model: CoachModel, damped: bool) -> dict[str, NDArray[np.float64]]:
@@ -464,7 +440,7 @@ def time_response(model: CoachModel, time: ArrayLike, track_displacement: ArrayL
     v0 = _check_state(initial_velocity, n, "initial_velocity")
     x, body_map = _check_positions(model, positions)
     out_set = _check_outputs(model, outputs)
-    modes = _check_damped_modes(model, modes)
+    modes = modes_of(model, modes, damped=True)
 
     lam, right, left = _half_modes(modes)
     minv = _mass_solve(model, damped=True)

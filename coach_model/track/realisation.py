@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import real_number
 from ..errors import ParameterError
 from .spectra import TrackSpectrum
 
@@ -172,10 +173,7 @@ class ProfileRealisation:
 
 
 def _positive(key: str, value: object, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating) \
-            or not (math.isfinite(float(value)) and float(value) > 0.0):
-        raise ParameterError(key, value, f"a real number > 0 and finite [{unit}]")
-    return float(value)
+    return real_number(key, value, unit=unit, positive=True)
 
 
 def _generator(rng: object) -> np.random.Generator:

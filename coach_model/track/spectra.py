@@ -38,6 +38,7 @@ import numpy as np
 import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
+from .._validation import real_number
 from ..errors import ParameterError
 
 __all__ = [
@@ -127,12 +128,7 @@ def _positive_finite(key: str, value: ArrayLike, unit: str) -> NDArray[np.float6
 
 def _positive_scalar(key: str, value: object, unit: str) -> float:
     """``value`` as a float > 0 and finite, else ParameterError(key)."""
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ParameterError(key, value, f"a real number > 0 and finite [{unit}]")
-    number = float(value)
-    if not (math.isfinite(number) and number > 0.0):
-        raise ParameterError(key, value, f"a real number > 0 and finite [{unit}]")
-    return number
+    return real_number(key, value, unit=unit, positive=True)
 
 
 def _as_output(result: NDArray[np.float64], like: NDArray[np.float64]) -> NDArray[np.float64]:
