@@ -178,6 +178,26 @@ def test_steady_state_equals_frequency_response(full_model, kind):
     assert np.arctan2(fitted[1], fitted[0]) == pytest.approx(np.angle(seat), abs=1e-8)
 
 
+@pytest.mark.parametrize("speed", [None, 45.0], ids=["in-phase", "travelling"])
+def test_steady_state_amplitude_equals_the_package_frequency_response(full_model, speed):
+    """The two analyses of the package agree: harmonic steady state vs frequency_response."""
+    from coach_model.response import frequency_response
+
+    model = full_model
+    names = ["body_acceleration@0", "body_acceleration@12.5", "seat_acceleration",
+             "secondary_deflection_2"]
+    f = 2.5 if speed is None else 45.0 / 18.0
+    kind = {"frequency_hz": f} if speed is None else {"wavelength": 18.0, "speed": speed}
+    slowest = -np.max(damped_modes(model).eigenvalues.real)
+    t = 40.0 / slowest + np.linspace(0.0, 2.0 / f, 401)
+    r = harmonic_response(model, t, amplitude=AMPLITUDE, outputs=names, **kind)
+    H = frequency_response(model, [f], names, speed=speed).values[0]
+    omega = 2 * np.pi * f
+    expected = np.imag(AMPLITUDE * H[None, :] * np.exp(1j * omega * t)[:, None])
+    scale = np.max(np.abs(expected), axis=0)
+    assert np.max(np.abs(r.output_values - expected) / scale) < 1e-7
+
+
 # --------------------------------------------------------------------------------------------
 # Energy, resonance, limits
 # --------------------------------------------------------------------------------------------
