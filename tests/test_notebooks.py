@@ -121,6 +121,7 @@ def test_ride_notebook_runs_with_overrides(tmp_path):
 @pytest.mark.parametrize("parameters, message", [
     ({"speed": -5}, ["speed = -5", "> 0 m/s"]),
     ({"track": "FRA9"}, ["'FRA9'", "FRA1, FRA2, FRA3, FRA4, FRA5, FRA6, german_low"]),
+    ({"duration": -1.0}, ["duration = -1.0", "> 0 [s]"]),
 ])
 def test_ride_notebook_refuses_bad_parameter(tmp_path, parameters, message):
     with pytest.raises(papermill.PapermillExecutionError) as failure:

@@ -51,10 +51,10 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import real_number
 from ..errors import ParameterError
 from ..modal.modes import DampedModes, modes_of
 from ..model.assembly import CoachModel
+from ..validation import real_number
 from .outputs import OutputSet, output_set
 
 __all__ = ["TimeResponse", "time_response"]

@@ -33,8 +33,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import real_number
 from ..errors import ParameterError
+from ..validation import real_number
 from .spectra import TrackSpectrum
 
 __all__ = [

@@ -38,8 +38,8 @@ import numpy as np
 import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
-from .._validation import real_number
 from ..errors import ParameterError
+from ..validation import real_number
 
 __all__ = [
     "FRA_CUTOFF_WAVENUMBER",
