@@ -730,8 +730,9 @@ def track_spectrum_plot(spectra: TrackSpectrum | Sequence[TrackSpectrum]
         xaxis={"title": {"text": "wavenumber Ω = 2π / wavelength [rad/m]"}, "type": "log"},
         yaxis={"title": {"text": "one-sided spatial PSD [m^2/(rad/m)]"}, "type": "log"},
         shapes=shapes,
-        annotations=[{"xref": "paper", "yref": "paper", "x": 0.0, "y": -0.18, "text": note,
-                      "showarrow": False, "xanchor": "left"}],
+        annotations=[{"xref": "paper", "yref": "paper", "x": 0.0, "y": -0.25, "text": note,
+                      "showarrow": False, "xanchor": "left", "yanchor": "top"}],
+        margin={"b": 120},  # room for the note below the axis title
         legend={"title": {"text": "spectrum"}},
         template="plotly_white",
     )
