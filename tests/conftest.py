@@ -6,12 +6,21 @@ a value the package computed.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
 from coach_model import build_model, presets, undamped_modes
+
+# Property-based tests draw the same examples on every run (reproducible CI); set
+# HYPOTHESIS_PROFILE=explore to draw fresh ones.
+settings.register_profile("reproducible", derandomize=True, database=None)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "reproducible"))
 
 #: Free-free Euler-Bernoulli beam roots of cos(bL) cosh(bL) = 1 (textbook, e.g. Blevins,
 #: *Formulas for natural frequency and mode shape*, table 8-1).
