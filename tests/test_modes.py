@@ -15,7 +15,7 @@ from conftest import (
     slope_ratio,
 )
 
-from coach_model import build_model, damped_modes, undamped_modes
+from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.modal import state_matrix
 from coach_model.model import assemble_uniform_beam
 
@@ -487,3 +487,36 @@ def test_overdamped_modes_are_reported_once(preset):
     assert np.sum(real) >= 2
     np.testing.assert_allclose(d.damping_ratios[real], 1.0)
     assert d.poles.size == d.model.n_dof + np.sum(real) // 2
+
+
+# ---------------------------------------------------------------------------------------------
+# Degenerate eigenvalues: a reproducible basis
+# ---------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("body", ["beam", "lumped"])
+def test_identical_uncoupled_bogies_pitch_as_leading_and_trailing(body):
+    """Each bogie's pitch couples only to its own axles (the secondary acts at the pivot), so the
+    two bogie pitch modes are exactly degenerate; the reported basis is the localised one."""
+    model = build_model(presets.modern_coach(), body=body)
+    modes = undamped_modes(model)
+    lead = modes.labels.index("leading bogie pitch")
+    trail = modes.labels.index("trailing bogie pitch")
+    pitch1, pitch2 = model.bogie_dofs[0, 1], model.bogie_dofs[1, 1]
+    phi = modes.shapes
+    assert abs(phi[pitch2, lead]) < 1e-10 * abs(phi[pitch1, lead])
+    assert abs(phi[pitch1, trail]) < 1e-10 * abs(phi[pitch2, trail])
+    # still exact eigenvectors of the coupled problem
+    for m in (lead, trail):
+        residual = model.K @ phi[:, m] - modes.angular_frequencies[m] ** 2 * model.M @ phi[:, m]
+        assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(model.K @ phi[:, m])
+
+
+def test_localised_basis_does_not_depend_on_the_solver_basis():
+    from coach_model.modal.modes import _localised
+
+    rng = np.random.default_rng(3)
+    basis = rng.standard_normal((12, 3))
+    mixed = basis @ rng.standard_normal((3, 3))  # another basis of the same space
+    a = _localised(basis, 12)
+    b = _localised(mixed, 12)
+    np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12)

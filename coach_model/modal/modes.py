@@ -13,7 +13,10 @@ damping ratio ``-Re lambda / |lambda|`` (the MATLAB ``damp`` convention; exact f
 oscillator). Damping need not be proportional: the complex modes are those of the full ``A``.
 A *mode* below is one eigenvalue of each conjugate pair (the one with positive imaginary part),
 plus every real (overdamped) eigenvalue on its own. Damped modes take the name of the undamped
-mode they resemble most (largest mass-weighted modal assurance criterion).
+mode they resemble most (largest mass-weighted modal assurance criterion). Within an exactly
+degenerate eigenvalue (relative spread < 1e-10, e.g. two identical uncoupled bogies pitching), the
+eigensolver's basis is arbitrary; it is replaced by a reproducible one, each vector localised on one
+DOF (see ``_localised``).
 """
 
 from __future__ import annotations
@@ -206,6 +209,38 @@ class DampedModes:
         return self.model.body_displacement_matrix(x) @ self.shapes
 
 
+#: Eigenvalues closer than this (relative) count as one degenerate eigenvalue.
+_DEGENERATE = 1e-10
+
+
+def _degenerate_clusters(eigenvalues: NDArray) -> list[NDArray[np.intp]]:
+    """Index groups of (numerically) equal eigenvalues, two or more to a group."""
+    clusters = []
+    taken = np.zeros(eigenvalues.size, dtype=bool)
+    for i, value in enumerate(eigenvalues):
+        if taken[i]:
+            continue
+        close = np.flatnonzero(np.abs(eigenvalues - value) <= _DEGENERATE * abs(value))
+        taken[close] = True
+        if close.size > 1:
+            clusters.append(close)
+    return clusters
+
+
+def _localised(basis: NDArray, n_dof: int) -> NDArray:
+    """A basis of the same (degenerate) eigenspace, each vector localised on one DOF.
+
+    Any basis of a degenerate eigenspace is as good as another, so the eigensolver's is arbitrary
+    (it may change with rounding). This one is reproducible: pivoted QR picks the k DOFs that span
+    the space best, and vector j is 1 at the j-th of them (in DOF order) and 0 at the others. Two
+    identical, uncoupled bogies pitching come out as "leading" and "trailing", not as a random mix.
+    """
+    k = basis.shape[1]
+    _, _, pivots = scipy.linalg.qr(basis[:n_dof].T, pivoting=True, mode="economic")
+    rows = np.sort(pivots[:k])
+    return basis @ np.linalg.inv(basis[rows])
+
+
 def undamped_modes(model: CoachModel) -> UndampedModes:
     """Natural frequencies and mass-normalised mode shapes of the undamped coach.
 
@@ -229,6 +264,11 @@ def undamped_modes(model: CoachModel) -> UndampedModes:
     if eigenvalues[0] <= 0.0:
         raise np.linalg.LinAlgError(
             f"the stiffness matrix is not positive definite (eigenvalue {eigenvalues[0]:.3g})")
+    for cluster in _degenerate_clusters(eigenvalues):
+        local = _localised(shapes[:, cluster], shapes.shape[0])
+        # Lowdin: the M-orthonormal basis closest to the localised one.
+        gram_values, gram_vectors = np.linalg.eigh(local.T @ model.M @ local)
+        shapes[:, cluster] = local @ (gram_vectors / np.sqrt(gram_values)) @ gram_vectors.T
     rows = np.argmax(np.abs(shapes), axis=0)
     shapes *= np.sign(shapes[rows, np.arange(shapes.shape[1])])
     omega = np.sqrt(eigenvalues)
@@ -277,6 +317,9 @@ def damped_modes(model: CoachModel) -> DampedModes:
     scale = np.maximum(magnitude[order], np.finfo(float).tiny)
     real = np.abs(eigenvalues.imag) <= 1e-10 * scale
     eigenvalues[real] = eigenvalues[real].real
+    for cluster in _degenerate_clusters(eigenvalues):
+        local = _localised(vectors[:, cluster], model.n_dof)
+        vectors[:, cluster] = local / np.linalg.norm(local, axis=0)
     modes = np.flatnonzero(real | (eigenvalues.imag > 0))
     for array in (eigenvalues, vectors, modes):
         array.setflags(write=False)
