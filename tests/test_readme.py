@@ -33,3 +33,23 @@ def test_parameter_table_lists_every_key_with_its_unit():
                    None)
         assert row is not None, f"{key} is missing from the README's parameter table"
         assert f"| {info['unit']} |" in row, f"{key}: unit {info['unit']} not in its row"
+
+
+def test_main_job_command_runs(tmp_path):
+    """The README's main-job command, minus its install step, runs in an empty folder."""
+    import os
+    import subprocess
+    import sys
+
+    lines = [line.strip() for line in README.splitlines()]
+    index = next(i for i, line in enumerate(lines) if line.startswith("Run the main job"))
+    command = next(line for line in lines[index + 1:] if line.startswith("python3 -m pip"))
+    steps = [step.strip() for step in command.split("&&")]
+    assert steps[0].startswith("python3 -m pip install -r environment.txt")
+    env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"])
+    result = subprocess.run(" && ".join(steps[1:]), shell=True, cwd=tmp_path, env=env,
+                            capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+    assert "first body bending" in result.stdout
+    assert "PASS" in result.stdout
+    assert "seat_acceleration" in result.stdout
