@@ -23,6 +23,8 @@ _HEADER = re.compile(r"^\s*([A-Z][A-Za-z ]+)\n\s*-{3,}\s*$", re.MULTILINE)
 def _modules():
     out = [coach_model]
     for info in pkgutil.walk_packages(coach_model.__path__, prefix="coach_model."):
+        if info.name.endswith(".__main__"):
+            continue  # the `python -m coach_model` entry point, not an API module
         out.append(importlib.import_module(info.name))
     return out
 
