@@ -493,22 +493,41 @@ def test_overdamped_modes_are_reported_once(preset):
 # Degenerate eigenvalues: a reproducible basis
 # ---------------------------------------------------------------------------------------------
 
+@pytest.mark.parametrize("seat_position", [12.5, 3.0])
 @pytest.mark.parametrize("body", ["beam", "lumped"])
-def test_identical_uncoupled_bogies_pitch_as_leading_and_trailing(body):
+def test_degenerate_bogie_pitch_pair_is_split_in_and_out_of_phase(body, seat_position):
     """Each bogie's pitch couples only to its own axles (the secondary acts at the pivot), so the
-    two bogie pitch modes are exactly degenerate; the reported basis is the localised one."""
-    model = build_model(presets.modern_coach(), body=body)
+    two bogie pitch modes are exactly degenerate, whatever the seat does; the reported basis is
+    the mirror-symmetric one: both bogies pitching alike, and oppositely."""
+    model = build_model(presets.modern_coach(seat_position=seat_position), body=body)
     modes = undamped_modes(model)
-    lead = modes.labels.index("leading bogie pitch")
-    trail = modes.labels.index("trailing bogie pitch")
     pitch1, pitch2 = model.bogie_dofs[0, 1], model.bogie_dofs[1, 1]
     phi = modes.shapes
-    assert abs(phi[pitch2, lead]) < 1e-10 * abs(phi[pitch1, lead])
-    assert abs(phi[pitch1, trail]) < 1e-10 * abs(phi[pitch2, trail])
+    same = modes.labels.index("bogie pitch, in phase")
+    opposite = modes.labels.index("bogie pitch, out of phase")
+    assert phi[pitch1, same] == pytest.approx(phi[pitch2, same], rel=1e-9)
+    assert phi[pitch1, opposite] == pytest.approx(-phi[pitch2, opposite], rel=1e-9)
     # still exact eigenvectors of the coupled problem
-    for m in (lead, trail):
+    for m in (same, opposite):
         residual = model.K @ phi[:, m] - modes.angular_frequencies[m] ** 2 * model.M @ phi[:, m]
         assert np.linalg.norm(residual) < 1e-9 * np.linalg.norm(model.K @ phi[:, m])
+
+
+def test_reflection_is_a_symmetry_of_the_symmetric_coach_only():
+    from coach_model.modal.modes import reflection_matrix
+
+    for body in ("beam", "lumped"):
+        centred = build_model(presets.modern_coach(seat_position=12.5), body=body)
+        R = reflection_matrix(centred)
+        np.testing.assert_array_equal(R @ R, np.eye(centred.n_dof))
+        np.testing.assert_allclose(R.T @ centred.M @ R, centred.M, atol=1e-9)
+        np.testing.assert_allclose(R.T @ centred.K @ R, centred.K, rtol=0,
+                                   atol=1e-12 * np.abs(centred.K).max())
+        np.testing.assert_allclose(R.T @ centred.C @ R, centred.C, rtol=0,
+                                   atol=1e-12 * np.abs(centred.C).max())
+        off = build_model(presets.modern_coach(seat_position=3.0), body=body)
+        R = reflection_matrix(off)
+        assert np.abs(R.T @ off.K @ R - off.K).max() > 1e-3 * off.params.seat_stiffness
 
 
 def test_localised_basis_does_not_depend_on_the_solver_basis():

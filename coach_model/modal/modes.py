@@ -15,8 +15,9 @@ A *mode* below is one eigenvalue of each conjugate pair (the one with positive i
 plus every real (overdamped) eigenvalue on its own. Damped modes take the name of the undamped
 mode they resemble most (largest mass-weighted modal assurance criterion). Within an exactly
 degenerate eigenvalue (relative spread < 1e-10, e.g. two identical uncoupled bogies pitching), the
-eigensolver's basis is arbitrary; it is replaced by a reproducible one, each vector localised on one
-DOF (see ``_localised``).
+eigensolver's basis is arbitrary; it is replaced by a reproducible one: symmetric and antisymmetric
+under the mirror image x -> L - x where the space allows it ("bogie pitch, in phase" / "out of
+phase"), else each vector localised on one DOF (see ``_canonical_basis``).
 """
 
 from __future__ import annotations
@@ -33,7 +34,14 @@ from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from .classify import energy_fractions, mode_labels
 
-__all__ = ["DampedModes", "UndampedModes", "damped_modes", "modes_of", "undamped_modes"]
+__all__ = [
+    "DampedModes",
+    "UndampedModes",
+    "damped_modes",
+    "modes_of",
+    "reflection_matrix",
+    "undamped_modes",
+]
 
 TWO_PI = 2.0 * np.pi
 
@@ -241,6 +249,80 @@ def _localised(basis: NDArray, n_dof: int) -> NDArray:
     return basis @ np.linalg.inv(basis[rows])
 
 
+def reflection_matrix(model: CoachModel) -> NDArray[np.float64]:
+    """The DOF map of the mirror image ``x -> L - x`` (the coach run backwards).
+
+    Displacements map to the mirrored point, angles change sign (``theta = dw/dx``), bogie 1 and
+    axle 1 swap with bogie 2 and axle 4. ``M`` commutes with it for any coach; ``K`` and ``C`` do
+    when the coach is symmetric (seat at mid-length, or none).
+
+    Parameters
+    ----------
+    model : CoachModel
+
+    Returns
+    -------
+    ndarray, shape (n_dof, n_dof)
+        ``R`` with ``R @ R = I``.
+    """
+    n = model.n_dof
+    R = np.zeros((n, n))
+    nb = model.body_dofs.size
+    if model.body == "lumped":
+        R[0, 0], R[1, 1] = 1.0, -1.0
+    else:
+        nodes = nb // 2
+        for i in range(nodes):
+            j = nodes - 1 - i
+            R[2 * j, 2 * i] = 1.0
+            R[2 * j + 1, 2 * i + 1] = -1.0
+    (b1z, b1p), (b2z, b2p) = model.bogie_dofs
+    R[b2z, b1z] = R[b1z, b2z] = 1.0
+    R[b2p, b1p] = R[b1p, b2p] = -1.0
+    axles = model.axle_dofs
+    for i, a in enumerate(axles):
+        R[axles[axles.size - 1 - i], a] = 1.0
+    if model.seat_dof is not None:
+        R[model.seat_dof, model.seat_dof] = 1.0
+    return R
+
+
+def _canonical_basis(basis: NDArray, reflection: NDArray, n_dof: int,
+                     mass: NDArray | None = None) -> NDArray:
+    """A reproducible basis of a degenerate eigenspace.
+
+    When the space is mapped onto itself by the mirror image (a symmetric coach, or a
+    symmetric uncoupled subsystem such as the two bogies pitching), its basis is split into
+    symmetric and antisymmetric vectors: the "in phase" / "out of phase" pairs an engineer expects.
+    What remains degenerate (or a space the mirror does not preserve) gets the localised basis of
+    :func:`_localised`. With ``mass``, the result is M-orthonormal (real modes).
+    """
+    image = reflection @ basis
+    coefficients = np.linalg.lstsq(basis, image, rcond=None)[0]
+    invariant = (np.linalg.norm(image - basis @ coefficients)
+                 <= 1e-8 * max(np.linalg.norm(image), np.finfo(float).tiny))
+    parts = []
+    if invariant:
+        # the mirror restricted to the space: eigenvalues +1 (symmetric) and -1 (antisymmetric)
+        values, vectors = np.linalg.eig(coefficients)
+        for sign in (1.0, -1.0):
+            chosen = np.abs(values - sign) < 1e-6
+            if np.any(chosen):
+                parts.append(basis @ vectors[:, chosen])
+    else:
+        parts.append(basis)
+    out = []
+    for part in parts:
+        local = _localised(part, n_dof) if part.shape[1] > 1 else part
+        if mass is not None:
+            local = np.real_if_close(local)
+            # Lowdin: the M-orthonormal basis closest to the chosen one.
+            gram_values, gram_vectors = np.linalg.eigh(local.T @ mass @ local)
+            local = local @ (gram_vectors / np.sqrt(gram_values)) @ gram_vectors.T
+        out.append(local)
+    return np.hstack(out)
+
+
 def undamped_modes(model: CoachModel) -> UndampedModes:
     """Natural frequencies and mass-normalised mode shapes of the undamped coach.
 
@@ -264,11 +346,11 @@ def undamped_modes(model: CoachModel) -> UndampedModes:
     if eigenvalues[0] <= 0.0:
         raise np.linalg.LinAlgError(
             f"the stiffness matrix is not positive definite (eigenvalue {eigenvalues[0]:.3g})")
-    for cluster in _degenerate_clusters(eigenvalues):
-        local = _localised(shapes[:, cluster], shapes.shape[0])
-        # Lowdin: the M-orthonormal basis closest to the localised one.
-        gram_values, gram_vectors = np.linalg.eigh(local.T @ model.M @ local)
-        shapes[:, cluster] = local @ (gram_vectors / np.sqrt(gram_values)) @ gram_vectors.T
+    clusters = _degenerate_clusters(eigenvalues)
+    reflection = reflection_matrix(model) if clusters else None
+    for cluster in clusters:
+        shapes[:, cluster] = _canonical_basis(shapes[:, cluster], reflection, model.n_dof,
+                                              mass=model.M)
     rows = np.argmax(np.abs(shapes), axis=0)
     shapes *= np.sign(shapes[rows, np.arange(shapes.shape[1])])
     omega = np.sqrt(eigenvalues)
@@ -317,9 +399,16 @@ def damped_modes(model: CoachModel) -> DampedModes:
     scale = np.maximum(magnitude[order], np.finfo(float).tiny)
     real = np.abs(eigenvalues.imag) <= 1e-10 * scale
     eigenvalues[real] = eigenvalues[real].real
-    for cluster in _degenerate_clusters(eigenvalues):
-        local = _localised(vectors[:, cluster], model.n_dof)
-        vectors[:, cluster] = local / np.linalg.norm(local, axis=0)
+    clusters = _degenerate_clusters(eigenvalues)
+    if clusters:
+        n = model.n_dof
+        reflection = reflection_matrix(model)
+        state_reflection = np.zeros((2 * n, 2 * n))
+        state_reflection[:n, :n] = reflection
+        state_reflection[n:, n:] = reflection
+        for cluster in clusters:
+            basis = _canonical_basis(vectors[:, cluster], state_reflection, n)
+            vectors[:, cluster] = basis / np.linalg.norm(basis, axis=0)
     modes = np.flatnonzero(real | (eigenvalues.imag > 0))
     for array in (eigenvalues, vectors, modes):
         array.setflags(write=False)
