@@ -22,6 +22,8 @@ phase"), else each vector localised on one DOF (see ``_canonical_basis``).
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -223,15 +225,26 @@ _DEGENERATE = 1e-10
 
 def _degenerate_clusters(eigenvalues: NDArray) -> list[NDArray[np.intp]]:
     """Index groups of (numerically) equal eigenvalues, two or more to a group."""
+    values = np.asarray(eigenvalues)
+    if not np.iscomplexobj(values):  # real and ascending (eigh): runs of neighbours
+        near = np.flatnonzero(np.diff(values) <= _DEGENERATE * np.abs(values[1:]))
+        clusters: list[list[int]] = []
+        for i in near.tolist():  # i and i + 1 are equal
+            if clusters and clusters[-1][-1] == i:
+                clusters[-1].append(i + 1)
+            else:
+                clusters.append([i, i + 1])
+        return [np.array(c) for c in clusters]
+    close = np.abs(values[:, None] - values[None, :]) <= _DEGENERATE * np.abs(values)[:, None]
+    if np.count_nonzero(close) == values.size:  # only the diagonal: nothing degenerate
+        return []
     clusters = []
-    taken = np.zeros(eigenvalues.size, dtype=bool)
-    for i, value in enumerate(eigenvalues):
-        if taken[i]:
-            continue
-        close = np.flatnonzero(np.abs(eigenvalues - value) <= _DEGENERATE * abs(value))
-        taken[close] = True
-        if close.size > 1:
-            clusters.append(close)
+    taken = np.zeros(values.size, dtype=bool)
+    for i in np.flatnonzero(close.sum(axis=1) > 1):
+        if not taken[i]:
+            group = np.flatnonzero(close[i] & ~taken)
+            taken[group] = True
+            clusters.append(group)
     return clusters
 
 
@@ -263,12 +276,18 @@ def reflection_matrix(model: CoachModel) -> NDArray[np.float64]:
     Returns
     -------
     ndarray, shape (n_dof, n_dof)
-        ``R`` with ``R @ R = I``.
+        ``R`` with ``R @ R = I`` (read-only).
     """
-    n = model.n_dof
+    return _reflection(model.body, model.body_dofs.size, model.axle_dofs.size,
+                       model.seat_dof is not None)
+
+
+@functools.lru_cache(maxsize=64)
+def _reflection(body: str, nb: int, n_axles: int, seat: bool) -> NDArray[np.float64]:
+    """The mirror map for a DOF layout (cached: it depends on the layout only)."""
+    n = nb + 4 + n_axles + (1 if seat else 0)
     R = np.zeros((n, n))
-    nb = model.body_dofs.size
-    if model.body == "lumped":
+    if body == "lumped":
         R[0, 0], R[1, 1] = 1.0, -1.0
     else:
         nodes = nb // 2
@@ -276,14 +295,13 @@ def reflection_matrix(model: CoachModel) -> NDArray[np.float64]:
             j = nodes - 1 - i
             R[2 * j, 2 * i] = 1.0
             R[2 * j + 1, 2 * i + 1] = -1.0
-    (b1z, b1p), (b2z, b2p) = model.bogie_dofs
-    R[b2z, b1z] = R[b1z, b2z] = 1.0
-    R[b2p, b1p] = R[b1p, b2p] = -1.0
-    axles = model.axle_dofs
-    for i, a in enumerate(axles):
-        R[axles[axles.size - 1 - i], a] = 1.0
-    if model.seat_dof is not None:
-        R[model.seat_dof, model.seat_dof] = 1.0
+    R[nb + 2, nb] = R[nb, nb + 2] = 1.0  # bogie bounce
+    R[nb + 3, nb + 1] = R[nb + 1, nb + 3] = -1.0  # bogie pitch
+    axles = np.arange(nb + 4, nb + 4 + n_axles)
+    R[axles[::-1], axles] = 1.0
+    if seat:
+        R[n - 1, n - 1] = 1.0
+    R.setflags(write=False)
     return R
 
 
@@ -298,13 +316,30 @@ def _canonical_basis(basis: NDArray, reflection: NDArray, n_dof: int,
     :func:`_localised`. With ``mass``, the result is M-orthonormal (real modes).
     """
     image = reflection @ basis
-    coefficients = np.linalg.lstsq(basis, image, rcond=None)[0]
-    invariant = (np.linalg.norm(image - basis @ coefficients)
-                 <= 1e-8 * max(np.linalg.norm(image), np.finfo(float).tiny))
+    if mass is not None:
+        # M-orthonormal basis, and the mirror is an M-isometry: the image keeps its M-norm, so
+        # it lies in the space exactly when its projection does (sum of squares = dimension).
+        coefficients = basis.T @ (mass @ image)
+        invariant = float(np.sum(coefficients**2)) >= basis.shape[1] * (1.0 - 1e-8)
+    else:
+        coefficients = np.linalg.lstsq(basis, image, rcond=None)[0]
+        invariant = (np.abs(image - basis @ coefficients).max()
+                     <= 1e-8 * max(np.abs(image).max(), np.finfo(float).tiny))
+    if invariant and mass is not None and basis.shape[1] == 2 \
+            and abs(coefficients[0, 0] + coefficients[1, 1]) < 1e-6:
+        # The common case, a symmetric/antisymmetric pair: the mirror on the plane is the
+        # reflection [[cos a, sin a], [sin a, -cos a]], whose +1 / -1 axes are at a/2, a/2 + 90 deg.
+        half = 0.5 * math.atan2(coefficients[1, 0] + coefficients[0, 1],
+                                coefficients[0, 0] - coefficients[1, 1])
+        c, s = math.cos(half), math.sin(half)
+        return basis @ np.array([[c, -s], [s, c]])
     parts = []
     if invariant:
         # the mirror restricted to the space: eigenvalues +1 (symmetric) and -1 (antisymmetric)
-        values, vectors = np.linalg.eig(coefficients)
+        if mass is not None:  # symmetric and orthogonal: real orthonormal eigenvectors
+            values, vectors = np.linalg.eigh(0.5 * (coefficients + coefficients.T))
+        else:
+            values, vectors = np.linalg.eig(coefficients)
         for sign in (1.0, -1.0):
             chosen = np.abs(values - sign) < 1e-6
             if np.any(chosen):
@@ -313,7 +348,10 @@ def _canonical_basis(basis: NDArray, reflection: NDArray, n_dof: int,
         parts.append(basis)
     out = []
     for part in parts:
-        local = _localised(part, n_dof) if part.shape[1] > 1 else part
+        if part.shape[1] == 1:
+            out.append(part)  # one vector: nothing left to choose
+            continue
+        local = _localised(part, n_dof)
         if mass is not None:
             local = np.real_if_close(local)
             # Lowdin: the M-orthonormal basis closest to the chosen one.
