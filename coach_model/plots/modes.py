@@ -21,7 +21,6 @@ Requires plotly (``pip install coach_model[notebooks]``).
 
 from __future__ import annotations
 
-import html
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
@@ -33,6 +32,7 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from ..modal import DampedModes, UndampedModes, energy_fractions
 from ..modal.classify import ENERGY_GROUPS
+from ._tables import html_table, text_table
 
 __all__ = [
     "DEFAULT_MODE_COUNT",
@@ -413,15 +413,7 @@ def mode_table_text(modes: Modes, *, max_modes: int | None = None) -> str:
         Header line (units in brackets) then one line per mode.
     """
     headers, cells = _formatted(mode_table(modes, max_modes=max_modes))
-    widths = [max(len(text) for text in column) for column in zip(headers, *cells, strict=True)]
-    label = headers.index("label")
-
-    def line(values: list[str]) -> str:
-        parts = [value.ljust(width) if i == label else value.rjust(width)
-                 for i, (value, width) in enumerate(zip(values, widths, strict=True))]
-        return "  ".join(parts).rstrip()
-
-    return "\n".join([line(headers), *(line(row) for row in cells)])
+    return text_table(headers, cells, left={headers.index("label")})
 
 
 def mode_table_html(modes: Modes, *, max_modes: int | None = None) -> str:
@@ -438,11 +430,7 @@ def mode_table_html(modes: Modes, *, max_modes: int | None = None) -> str:
     str
         HTML text, labels escaped.
     """
-    headers, cells = _formatted(mode_table(modes, max_modes=max_modes))
-    head = "".join(f"<th>{html.escape(text)}</th>" for text in headers)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(text)}</td>" for text in row) + "</tr>"
-                   for row in cells)
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    return html_table(*_formatted(mode_table(modes, max_modes=max_modes)))
 
 
 def frequency_comparison_plot(modes_by_name: Mapping[str, Modes], *,

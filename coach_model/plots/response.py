@@ -22,7 +22,6 @@ Requires plotly (``pip install coach_model[notebooks]``).
 
 from __future__ import annotations
 
-import html
 import math
 import numbers
 from collections.abc import Mapping, Sequence
@@ -38,6 +37,7 @@ from ..response.frequency import FrequencyResponse
 from ..response.random import RandomResponse
 from ..response.time_response import TimeResponse
 from ..track.spectra import TrackSpectrum
+from ._tables import html_table, text_table
 
 __all__ = [
     "KMH_PER_MS",
@@ -508,14 +508,7 @@ def rms_table_text(responses: RandomResponse | Mapping[str, RandomResponse], *,
         Header line (units in brackets) then one line per case, r.m.s. to 4 significant digits.
     """
     headers, cells = _table_cells(responses, names)
-    widths = [max(len(text) for text in column) for column in zip(headers, *cells, strict=True)]
-
-    def line(values: list[str]) -> str:
-        parts = [value.ljust(width) if i in (0, 2) else value.rjust(width)
-                 for i, (value, width) in enumerate(zip(values, widths, strict=True))]
-        return "  ".join(parts).rstrip()
-
-    return "\n".join([line(headers), *(line(row) for row in cells)])
+    return text_table(headers, cells, left={0, 2})
 
 
 def rms_table_html(responses: RandomResponse | Mapping[str, RandomResponse], *,
@@ -533,11 +526,7 @@ def rms_table_html(responses: RandomResponse | Mapping[str, RandomResponse], *,
     str
         HTML text, escaped.
     """
-    headers, cells = _table_cells(responses, names)
-    head = "".join(f"<th>{html.escape(text)}</th>" for text in headers)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(text)}</td>" for text in row) + "</tr>"
-                   for row in cells)
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+    return html_table(*_table_cells(responses, names))
 
 
 # --- time histories -------------------------------------------------------------------------
