@@ -30,13 +30,19 @@ import scipy.linalg
 from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.modal import state_matrix
 
-REPEATS = 15
+REPEATS = 21
 
 
-def median_seconds(func, number: int) -> float:
-    """Median over ``REPEATS`` runs of the mean time of ``number`` calls [s]."""
-    runs = timeit.repeat(func, number=number, repeat=REPEATS)
-    return float(np.median(runs)) / number
+def interleaved_medians(calls: dict, number: int) -> dict:
+    """Median over ``REPEATS`` rounds of the mean time of ``number`` calls of each [s].
+
+    Every round times every call once, so that a drifting machine load falls on all alike.
+    """
+    times = {name: [] for name in calls}
+    for _ in range(REPEATS):
+        for name, func in calls.items():
+            times[name].append(timeit.timeit(func, number=number) / number)
+    return {name: float(np.median(values)) for name, values in times.items()}
 
 
 def main() -> None:
@@ -45,19 +51,24 @@ def main() -> None:
     assert model.n_dof == 25
     A = state_matrix(model)
 
-    rows = []
-    t_build = median_seconds(lambda: build_model(params), 2000)
-    t_eigh = median_seconds(lambda: scipy.linalg.eigh(model.K, model.M), 1000)
-    t_undamped = median_seconds(lambda: undamped_modes(build_model(params)), 1000)
-    t_labels = median_seconds(lambda: undamped_modes(build_model(params)).labels, 200)
-    t_eig = median_seconds(lambda: np.linalg.eig(A), 300)
-    t_damped = median_seconds(lambda: damped_modes(build_model(params)), 300)
-    rows.append(("build_model (25 DOF)", t_build, None, None))
-    rows.append(("bare scipy.linalg.eigh(K, M)", t_eigh, None, None))
-    rows.append(("build_model + undamped_modes", t_undamped, t_eigh, 3.0))
-    rows.append(("  ... + mode labels", t_labels, t_eigh, None))
-    rows.append(("bare numpy.linalg.eig(A), 50 states", t_eig, None, None))
-    rows.append(("build_model + damped_modes", t_damped, t_eig, 3.0))
+    t = interleaved_medians({
+        "build": lambda: build_model(params),
+        "eigh": lambda: scipy.linalg.eigh(model.K, model.M),
+        "undamped": lambda: undamped_modes(build_model(params)),
+        "labels": lambda: undamped_modes(build_model(params)).labels,
+    }, 300)
+    t.update(interleaved_medians({
+        "eig": lambda: np.linalg.eig(A),
+        "damped": lambda: damped_modes(build_model(params)),
+    }, 100))
+    rows = [
+        ("build_model (25 DOF)", t["build"], None, None),
+        ("bare scipy.linalg.eigh(K, M)", t["eigh"], None, None),
+        ("build_model + undamped_modes", t["undamped"], t["eigh"], 3.0),
+        ("  ... + mode labels", t["labels"], t["eigh"], None),
+        ("bare numpy.linalg.eig(A), 50 states", t["eig"], None, None),
+        ("build_model + damped_modes", t["damped"], t["eig"], 3.0),
+    ]
 
     print(f"{'call':<40} {'median':>12} {'ratio to bare':>14} {'target':>8}")
     for name, seconds, peer, target in rows:

@@ -305,6 +305,22 @@ def _reflection(body: str, nb: int, n_axles: int, seat: bool) -> NDArray[np.floa
     return R
 
 
+def _mirror_pair_rotation(mirror: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    """Rotation of an M-orthonormal pair into its symmetric and antisymmetric vectors.
+
+    ``mirror`` is the mirror image expressed in the pair (2 x 2). When the plane is invariant
+    (the image keeps its M-norm: sum of squares 2) and holds one symmetric and one antisymmetric
+    direction (trace 0), the mirror is ``[[cos a, sin a], [sin a, -cos a]]``, whose +1 and -1
+    axes lie at ``a/2`` and ``a/2 + 90`` degrees. Otherwise None.
+    """
+    if mirror.shape != (2, 2) or float(np.sum(mirror**2)) < 2.0 * (1.0 - 1e-8) \
+            or abs(mirror[0, 0] + mirror[1, 1]) >= 1e-6:
+        return None
+    half = 0.5 * math.atan2(mirror[1, 0] + mirror[0, 1], mirror[0, 0] - mirror[1, 1])
+    c, s = math.cos(half), math.sin(half)
+    return np.array([[c, -s], [s, c]])
+
+
 def _canonical_basis(basis: NDArray, reflection: NDArray, n_dof: int,
                      mass: NDArray | None = None) -> NDArray:
     """A reproducible basis of a degenerate eigenspace.
@@ -322,17 +338,19 @@ def _canonical_basis(basis: NDArray, reflection: NDArray, n_dof: int,
         coefficients = basis.T @ (mass @ image)
         invariant = float(np.sum(coefficients**2)) >= basis.shape[1] * (1.0 - 1e-8)
     else:
-        coefficients = np.linalg.lstsq(basis, image, rcond=None)[0]
+        adjoint = basis.conj().T
+        coefficients = np.linalg.solve(adjoint @ basis, adjoint @ image)  # least squares
         invariant = (np.abs(image - basis @ coefficients).max()
                      <= 1e-8 * max(np.abs(image).max(), np.finfo(float).tiny))
-    if invariant and mass is not None and basis.shape[1] == 2 \
-            and abs(coefficients[0, 0] + coefficients[1, 1]) < 1e-6:
-        # The common case, a symmetric/antisymmetric pair: the mirror on the plane is the
-        # reflection [[cos a, sin a], [sin a, -cos a]], whose +1 / -1 axes are at a/2, a/2 + 90 deg.
-        half = 0.5 * math.atan2(coefficients[1, 0] + coefficients[0, 1],
-                                coefficients[0, 0] - coefficients[1, 1])
-        c, s = math.cos(half), math.sin(half)
-        return basis @ np.array([[c, -s], [s, c]])
+        if invariant and basis.shape[1] == 2 and abs(np.trace(coefficients)) < 1e-6:
+            # A symmetric/antisymmetric pair: the +1 and -1 eigenvectors of the mirror on the
+            # plane span the ranges of the projectors (I + S)/2 and (I - S)/2 (rank one each).
+            plus = 0.5 * (np.eye(2) + coefficients)
+            minus = 0.5 * (np.eye(2) - coefficients)
+            pick = [int(np.argmax(np.abs(P).sum(axis=0))) for P in (plus, minus)]
+            return basis @ np.column_stack([plus[:, pick[0]], minus[:, pick[1]]])
+    if mass is not None and (rotation := _mirror_pair_rotation(coefficients)) is not None:
+        return basis @ rotation
     parts = []
     if invariant:
         # the mirror restricted to the space: eigenvalues +1 (symmetric) and -1 (antisymmetric)
@@ -385,10 +403,22 @@ def undamped_modes(model: CoachModel) -> UndampedModes:
         raise np.linalg.LinAlgError(
             f"the stiffness matrix is not positive definite (eigenvalue {eigenvalues[0]:.3g})")
     clusters = _degenerate_clusters(eigenvalues)
-    reflection = reflection_matrix(model) if clusters else None
-    for cluster in clusters:
-        shapes[:, cluster] = _canonical_basis(shapes[:, cluster], reflection, model.n_dof,
-                                              mass=model.M)
+    if clusters:
+        reflection = reflection_matrix(model)
+        every = np.concatenate(clusters)
+        stacked = shapes[:, every]
+        # the mirror in the M-orthonormal basis of all the clusters at once (one product)
+        mirror = stacked.T @ (model.M @ (reflection @ stacked))
+        start = 0
+        for cluster in clusters:
+            k = cluster.size
+            rotation = _mirror_pair_rotation(mirror[start:start + k, start:start + k])
+            start += k
+            if rotation is not None:
+                shapes[:, cluster] = shapes[:, cluster] @ rotation
+            else:
+                shapes[:, cluster] = _canonical_basis(shapes[:, cluster], reflection,
+                                                      model.n_dof, mass=model.M)
     rows = np.argmax(np.abs(shapes), axis=0)
     shapes *= np.sign(shapes[rows, np.arange(shapes.shape[1])])
     omega = np.sqrt(eigenvalues)
@@ -437,7 +467,10 @@ def damped_modes(model: CoachModel) -> DampedModes:
     scale = np.maximum(magnitude[order], np.finfo(float).tiny)
     real = np.abs(eigenvalues.imag) <= 1e-10 * scale
     eigenvalues[real] = eigenvalues[real].real
-    clusters = _degenerate_clusters(eigenvalues)
+    # Degenerate complex pairs: a reproducible basis for the upper member of each conjugate
+    # pair, and its conjugate for the lower (numpy.linalg.eig returns exact conjugates).
+    upper = np.flatnonzero(eigenvalues.imag > 0)
+    clusters = _degenerate_clusters(eigenvalues[upper])
     if clusters:
         n = model.n_dof
         reflection = reflection_matrix(model)
@@ -445,8 +478,13 @@ def damped_modes(model: CoachModel) -> DampedModes:
         state_reflection[:n, :n] = reflection
         state_reflection[n:, n:] = reflection
         for cluster in clusters:
-            basis = _canonical_basis(vectors[:, cluster], state_reflection, n)
-            vectors[:, cluster] = basis / np.linalg.norm(basis, axis=0)
+            chosen = upper[cluster]
+            basis = _canonical_basis(vectors[:, chosen], state_reflection, n)
+            basis /= np.linalg.norm(basis, axis=0)
+            partners = np.argmin(np.abs(eigenvalues[None, :]
+                                        - eigenvalues[chosen].conj()[:, None]), axis=1)
+            vectors[:, chosen] = basis
+            vectors[:, partners] = basis.conj()
     modes = np.flatnonzero(real | (eigenvalues.imag > 0))
     for array in (eigenvalues, vectors, modes):
         array.setflags(write=False)
