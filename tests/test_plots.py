@@ -21,7 +21,6 @@ from coach_model import (
     ParameterError,
     build_model,
     damped_modes,
-    presets,
     undamped_modes,
 )
 from coach_model.plots import (
@@ -40,34 +39,20 @@ from coach_model.plots import (
 N_ELEMENTS = 7
 
 
+# preset, beam_model and beam_modes come from conftest.py; the lumped model here has no seat.
 @pytest.fixture(scope="module")
-def coach():
-    return presets.modern_coach()
-
-
-@pytest.fixture(scope="module")
-def beam(coach):
-    return build_model(coach, "beam", N_ELEMENTS, seat=True)
+def lumped_no_seat(preset):
+    return build_model(preset, "lumped", seat=False)
 
 
 @pytest.fixture(scope="module")
-def lumped(coach):
-    return build_model(coach, "lumped", seat=False)
+def lumped_no_seat_modes(lumped_no_seat):
+    return undamped_modes(lumped_no_seat)
 
 
 @pytest.fixture(scope="module")
-def beam_modes(beam):
-    return undamped_modes(beam)
-
-
-@pytest.fixture(scope="module")
-def lumped_modes(lumped):
-    return undamped_modes(lumped)
-
-
-@pytest.fixture(scope="module")
-def beam_damped(beam):
-    return damped_modes(beam)
+def beam_damped(beam_model):
+    return damped_modes(beam_model)
 
 
 def _frequencies_hz(model):
@@ -105,13 +90,13 @@ def test_one_trace_per_requested_mode(beam_modes, indices):
         assert beam_modes.labels[index] in trace.name
 
 
-def test_x_runs_over_the_body_and_titles_carry_units(beam_modes, coach):
+def test_x_runs_over_the_body_and_titles_carry_units(beam_modes, preset):
     figure = mode_shape_plot(beam_modes, indices=[0, 5], n_points=57)
     for trace in figure.data:
         x = np.asarray(trace.x)
         assert x.size == 57
         assert x[0] == 0.0
-        assert x[-1] == pytest.approx(coach.body_length)
+        assert x[-1] == pytest.approx(preset.body_length)
         assert np.all(np.diff(x) > 0)
     assert figure.layout.xaxis.title.text == X_AXIS_TITLE
     assert "[m]" in figure.layout.xaxis.title.text
@@ -119,14 +104,14 @@ def test_x_runs_over_the_body_and_titles_carry_units(beam_modes, coach):
     assert figure.layout.yaxis.title.text == Y_AXIS_TITLE
 
 
-def test_beam_shapes_at_nodes_are_the_nodal_dofs_scaled(beam_modes, beam, coach):
+def test_beam_shapes_at_nodes_are_the_nodal_dofs_scaled(beam_modes, beam_model, preset):
     # A grid holding every node: x = i L / N at every 4th point.
     n_points = 4 * N_ELEMENTS + 1
-    indices = list(range(beam.n_dof))
+    indices = list(range(beam_model.n_dof))
     figure = mode_shape_plot(beam_modes, indices=indices, n_points=n_points)
     nodes = slice(0, None, 4)
     for trace, index in zip(figure.data, indices, strict=True):
-        nodal = beam_modes.shapes[beam.body_dofs[0::2], index]  # w at nodes 0..N
+        nodal = beam_modes.shapes[beam_model.body_dofs[0::2], index]  # w at nodes 0..N
         y_nodes = np.asarray(trace.y)[nodes]
         if np.max(np.abs(nodal)) < 1e-9 * np.max(np.abs(beam_modes.shapes[:, index])):
             assert "body at rest" in trace.name
@@ -140,17 +125,17 @@ def test_beam_shapes_at_nodes_are_the_nodal_dofs_scaled(beam_modes, beam, coach)
         assert np.isfinite(trace.y).all()
 
 
-def test_lumped_shape_is_the_rigid_line(lumped_modes, coach):
-    L = coach.body_length
-    figure = mode_shape_plot(lumped_modes, indices=[0, 1, 2, 3], n_points=11)
+def test_lumped_shape_is_the_rigid_line(lumped_no_seat_modes, preset):
+    L = preset.body_length
+    figure = mode_shape_plot(lumped_no_seat_modes, indices=[0, 1, 2, 3], n_points=11)
     for trace, index in zip(figure.data, [0, 1, 2, 3], strict=True):
-        z = lumped_modes.shapes[:, index]
+        z = lumped_no_seat_modes.shapes[:, index]
         raw = z[0] + z[1] * (np.asarray(trace.x) - L / 2)  # bounce + pitch about the centre
         _assert_scaled_copy(trace.y, raw)
 
 
-def test_plot_equals_independent_recomputation(beam_modes, coach):
-    x = np.linspace(0.0, coach.body_length, 201)
+def test_plot_equals_independent_recomputation(beam_modes, preset):
+    x = np.linspace(0.0, preset.body_length, 201)
     indices = [0, 1, 5, 8]
     figure = mode_shape_plot(beam_modes, indices=indices)
     raw = beam_modes.body_shapes(x)[:, indices]
@@ -162,8 +147,8 @@ def test_plot_equals_independent_recomputation(beam_modes, coach):
         np.column_stack([trace.y for trace in figure.data]))
 
 
-def test_legend_frequencies_match_scipy(beam_modes, beam):
-    f = _frequencies_hz(beam)
+def test_legend_frequencies_match_scipy(beam_modes, beam_model):
+    f = _frequencies_hz(beam_model)
     figure = mode_shape_plot(beam_modes)  # default: the body modes
     assert 1 <= len(figure.data) <= 5
     for trace in figure.data:
@@ -172,22 +157,22 @@ def test_legend_frequencies_match_scipy(beam_modes, beam):
         assert "body" in trace.name
 
 
-def test_markers_at_pivots_and_seat(beam_modes, lumped_modes, coach):
-    L, s = coach.body_length, coach.bogie_spacing
+def test_markers_at_pivots_and_seat(beam_modes, lumped_no_seat_modes, preset):
+    L, s = preset.body_length, preset.bogie_spacing
     beam_lines = sorted(shape.x0 for shape in mode_shape_plot(beam_modes).layout.shapes)
-    expected = sorted([L / 2 - s / 2, L / 2 + s / 2, coach.seat_position])
+    expected = sorted([L / 2 - s / 2, L / 2 + s / 2, preset.seat_position])
     np.testing.assert_allclose(beam_lines, expected)
     texts = {a.text for a in mode_shape_plot(beam_modes).layout.annotations}
     assert texts == {"bogie 1 pivot", "bogie 2 pivot", "seat"}
-    # no seat in the lumped fixture: two lines only
-    lumped_lines = sorted(shape.x0 for shape in mode_shape_plot(lumped_modes).layout.shapes)
+    # no seat in the lumped_no_seat fixture: two lines only
+    lumped_lines = sorted(shape.x0 for shape in mode_shape_plot(lumped_no_seat_modes).layout.shapes)
     np.testing.assert_allclose(lumped_lines, [L / 2 - s / 2, L / 2 + s / 2])
 
 
-def test_body_at_rest_mode_plots_zero_not_nan(beam_modes, beam):
+def test_body_at_rest_mode_plots_zero_not_nan(beam_modes, beam_model):
     # The bogies pitch about their pivots, where the secondary acts: the body stays still.
-    at_rest = [i for i in range(beam.n_dof)
-               if np.max(np.abs(beam_modes.shapes[beam.body_dofs, i]))
+    at_rest = [i for i in range(beam_model.n_dof)
+               if np.max(np.abs(beam_modes.shapes[beam_model.body_dofs, i]))
                < 1e-9 * np.max(np.abs(beam_modes.shapes[:, i]))]
     assert at_rest, "the preset should have bogie pitch modes leaving the body at rest"
     figure = mode_shape_plot(beam_modes, indices=at_rest)
@@ -196,8 +181,8 @@ def test_body_at_rest_mode_plots_zero_not_nan(beam_modes, beam):
         assert np.all(np.asarray(trace.y) == 0.0)
 
 
-def test_damped_plot_is_real_part_of_rotated_shape(beam_damped, coach):
-    x = np.linspace(0.0, coach.body_length, 201)
+def test_damped_plot_is_real_part_of_rotated_shape(beam_damped, preset):
+    x = np.linspace(0.0, preset.body_length, 201)
     indices = [0, 1, 5]
     figure = mode_shape_plot(beam_damped, indices=indices)
     raw = beam_damped.body_shapes(x)[:, indices]
@@ -207,8 +192,8 @@ def test_damped_plot_is_real_part_of_rotated_shape(beam_damped, coach):
         assert "ζ = " in trace.name and "Hz" in trace.name
 
 
-def test_undamped_limit_of_damped_plot(coach):
-    no_damping = coach.replace(secondary_damping=0.0, primary_damping=0.0, contact_damping=0.0,
+def test_undamped_limit_of_damped_plot(preset):
+    no_damping = preset.replace(secondary_damping=0.0, primary_damping=0.0, contact_damping=0.0,
                                seat_damping=0.0, body_damping_beta=0.0, body_damping_alpha=0.0)
     model = build_model(no_damping)
     undamped = mode_shape_plot(undamped_modes(model))
@@ -230,11 +215,11 @@ def test_bad_n_points_raise(beam_modes, bad):
         mode_shape_plot(beam_modes, n_points=bad)
 
 
-def test_bad_modes_raise(beam):
+def test_bad_modes_raise(beam_model):
     with pytest.raises(ParameterError, match="modes"):
-        mode_shape_plot(beam)
+        mode_shape_plot(beam_model)
     with pytest.raises(ParameterError, match="modes"):
-        mode_table(beam)
+        mode_table(beam_model)
 
 
 def test_plot_does_not_call_show(beam_modes, monkeypatch):
@@ -248,8 +233,8 @@ def test_plot_does_not_call_show(beam_modes, monkeypatch):
 
 # -- refresh_mode_shape_figure ---------------------------------------------------------------
 
-def test_refresh_matches_a_fresh_plot(coach, beam_modes, lumped_modes):
-    softer = undamped_modes(build_model(coach.replace(body_bending_stiffness=2e9), n_elements=12))
+def test_refresh_matches_a_fresh_plot(preset, beam_modes, lumped_no_seat_modes):
+    softer = undamped_modes(build_model(preset.replace(body_bending_stiffness=2e9), n_elements=12))
     figure = mode_shape_plot(beam_modes)
     same = refresh_mode_shape_figure(figure, softer)
     assert same is figure
@@ -259,18 +244,18 @@ def test_refresh_matches_a_fresh_plot(coach, beam_modes, lumped_modes):
         assert a.name == b.name
     assert figure.layout.title.text == fresh.layout.title.text
     # fewer body modes (rigid body): the surplus traces are hidden
-    refresh_mode_shape_figure(figure, lumped_modes)
+    refresh_mode_shape_figure(figure, lumped_no_seat_modes)
     visible = [trace for trace in figure.data if trace.visible is not False]
-    assert len(visible) == len(mode_shape_plot(lumped_modes).data) == 2
+    assert len(visible) == len(mode_shape_plot(lumped_no_seat_modes).data) == 2
     # and back: the traces reappear
     refresh_mode_shape_figure(figure, beam_modes, indices=list(range(8)))
     assert len(figure.data) == 8
     assert all(trace.visible is not False for trace in figure.data)
 
 
-def test_refresh_figure_widget(beam_modes, lumped_modes):
+def test_refresh_figure_widget(beam_modes, lumped_no_seat_modes):
     pytest.importorskip("anywidget")
-    widget = go.FigureWidget(mode_shape_plot(lumped_modes))
+    widget = go.FigureWidget(mode_shape_plot(lumped_no_seat_modes))
     refresh_mode_shape_figure(widget, beam_modes)
     fresh = mode_shape_plot(beam_modes)
     assert [t.name for t in widget.data] == [t.name for t in fresh.data]
@@ -284,33 +269,33 @@ def test_refresh_rejects_non_figure(beam_modes):
 
 # -- tables ----------------------------------------------------------------------------------
 
-def test_mode_table_undamped(beam_modes, beam):
+def test_mode_table_undamped(beam_modes, beam_model):
     rows = mode_table(beam_modes)
-    f = _frequencies_hz(beam)
-    assert [row["mode"] for row in rows] == list(range(1, beam.n_dof + 1))
+    f = _frequencies_hz(beam_model)
+    assert [row["mode"] for row in rows] == list(range(1, beam_model.n_dof + 1))
     np.testing.assert_allclose([row["frequency_hz"] for row in rows], f, rtol=1e-9)
     assert "damping_ratio" not in rows[0]
-    M = beam.M
+    M = beam_model.M
     for i, row in enumerate(rows):
         assert row["label"] == beam_modes.labels[i]
         shares = [row[f"energy_{g}"] for g in ("body", "bogies", "axles", "seat")]
         assert sum(shares) == pytest.approx(1.0, abs=1e-12)
         # body share recomputed from the mass matrix
         phi = beam_modes.shapes[:, i]
-        b = beam.body_dofs
+        b = beam_model.body_dofs
         assert row["energy_body"] == pytest.approx(
             phi[b] @ M[np.ix_(b, b)] @ phi[b] / (phi @ M @ phi), abs=1e-6)
 
 
-def test_mode_table_lumped_without_seat_has_no_seat_energy(lumped_modes):
-    rows = mode_table(lumped_modes, max_modes=4)
+def test_mode_table_lumped_without_seat_has_no_seat_energy(lumped_no_seat_modes):
+    rows = mode_table(lumped_no_seat_modes, max_modes=4)
     assert len(rows) == 4
     assert all(row["energy_seat"] == 0.0 for row in rows)
 
 
-def test_mode_table_damped_matches_second_linearisation(beam_damped, beam):
-    n = beam.n_dof
-    M, C, K = beam.M, beam.C, beam.K
+def test_mode_table_damped_matches_second_linearisation(beam_damped, beam_model):
+    n = beam_model.n_dof
+    M, C, K = beam_model.M, beam_model.C, beam_model.K
     # (lambda B - A) v = 0 with A = [[-K, 0], [0, M]], B = [[C, M], [M, 0]]: a different
     # (symmetric) linearisation of M s^2 + C s + K.
     A = np.block([[-K, np.zeros((n, n))], [np.zeros((n, n)), M]])
@@ -331,18 +316,18 @@ def test_mode_table_damped_matches_second_linearisation(beam_damped, beam):
         assert sum(shares) == pytest.approx(1.0, abs=1e-12)
 
 
-def test_table_figure_and_text(beam_modes, beam_damped, beam):
+def test_table_figure_and_text(beam_modes, beam_damped, beam_model):
     figure = frequency_table_figure(beam_modes)
     assert len(figure.data) == 1 and isinstance(figure.data[0], go.Table)
     headers = list(figure.data[0].header.values)
     assert "frequency [Hz]" in headers
-    assert all(len(column) == beam.n_dof for column in figure.data[0].cells.values)
+    assert all(len(column) == beam_model.n_dof for column in figure.data[0].cells.values)
     damped_headers = list(frequency_table_figure(beam_damped, max_modes=3).data[0].header.values)
     assert {"damping ratio [-]", "damped frequency [Hz]"} <= set(damped_headers)
     text = mode_table_text(beam_modes, max_modes=6)
     lines = text.splitlines()
     assert len(lines) == 7 and "frequency [Hz]" in lines[0]
-    assert f"{_frequencies_hz(beam)[5]:.3f}" in lines[6]
+    assert f"{_frequencies_hz(beam_model)[5]:.3f}" in lines[6]
     page = mode_table_html(beam_modes, max_modes=6)
     assert page.count("<tr>") == 7 and "frequency [Hz]" in page
     with pytest.raises(ParameterError, match="max_modes"):
@@ -351,15 +336,15 @@ def test_table_figure_and_text(beam_modes, beam_damped, beam):
 
 # -- frequency_comparison_plot ---------------------------------------------------------------
 
-def test_frequency_comparison(lumped_modes, beam_modes, lumped, beam):
-    figure = frequency_comparison_plot({"lumped": lumped_modes, "beam": beam_modes},
+def test_frequency_comparison(lumped_no_seat_modes, beam_modes, lumped_no_seat, beam_model):
+    figure = frequency_comparison_plot({"lumped": lumped_no_seat_modes, "beam": beam_modes},
                                        max_frequency_hz=50.0)
     assert [trace.name for trace in figure.data] == ["lumped", "beam"]
     assert "[Hz]" in figure.layout.yaxis.title.text
     x = list(figure.data[0].x)
     assert len(set(x)) == len(x)
-    for trace, modes, model in ((figure.data[0], lumped_modes, lumped),
-                                (figure.data[1], beam_modes, beam)):
+    for trace, modes, model in ((figure.data[0], lumped_no_seat_modes, lumped_no_seat),
+                                (figure.data[1], beam_modes, beam_model)):
         f = _frequencies_hz(model)
         for label, value in zip(trace.x, trace.y, strict=True):
             if value is not None:
@@ -368,7 +353,7 @@ def test_frequency_comparison(lumped_modes, beam_modes, lumped, beam):
     # the rigid-body bounce, found in both models, nearly agrees (stiff preset body)
     bounce = x.index("body bounce")
     assert figure.data[0].y[bounce] == pytest.approx(figure.data[1].y[bounce], rel=0.02)
-    # bending only in the beam
+    # bending only in the beam_model
     bending = x.index("first body bending")
     assert figure.data[0].y[bending] is None and figure.data[1].y[bending] is not None
 
@@ -379,8 +364,8 @@ def test_frequency_comparison_bad_limit(beam_modes, bad):
         frequency_comparison_plot({"beam": beam_modes}, max_frequency_hz=bad)
 
 
-def test_frequency_comparison_bad_mapping(beam):
+def test_frequency_comparison_bad_mapping(beam_model):
     with pytest.raises(ParameterError, match="modes_by_name"):
         frequency_comparison_plot({})
     with pytest.raises(ParameterError, match="modes_by_name"):
-        frequency_comparison_plot({"beam": beam})
+        frequency_comparison_plot({"beam": beam_model})
