@@ -17,6 +17,7 @@ Conventions (kept throughout the package)
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import json
 import math
@@ -24,7 +25,8 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import ParameterError
+from .errors import MissingParameterError, ParameterError
+from .validation import real_number
 
 __all__ = ["PARAMETER_INFO", "CoachParameters"]
 
@@ -41,14 +43,40 @@ def _spec(unit: str, meaning: str, default: Any = _REQUIRED, *, minimum: float =
     return field(default=default, metadata=metadata)
 
 
+def _bounds(meta: Any) -> dict[str, Any]:
+    """Keyword arguments of :func:`real_number` for a field's metadata."""
+    lo = meta["minimum"]
+    if meta["strict"]:  # every strict bound is > 0 (see the fields)
+        return {"unit": meta["unit"], "positive": True}
+    return {"unit": meta["unit"], "minimum": None if math.isinf(lo) else lo}
+
+
+def _allowed(meta: Any) -> str:
+    """What a field may hold, for messages and PARAMETER_INFO: meaning, unit, range."""
+    lo = meta["minimum"]
+    if meta["strict"]:
+        rule = f"> {lo:g}"
+    elif math.isinf(lo):
+        rule = "any finite value"
+    else:
+        rule = f">= {lo:g}"
+    if meta["nullable"]:
+        rule += " or null"
+    return f"{meta['meaning']} [{meta['unit']}], {rule}"
+
+
 @dataclass(frozen=True, kw_only=True)
 class CoachParameters:
     """Physical parameters of a passenger coach in the vertical plane.
 
     All arguments are keyword-only, in SI units, and validated on construction: an unknown key,
-    a missing required key, a wrong type, a non-finite or out-of-range value raises
-    :class:`coach_model.errors.ParameterError` naming the key, the value and the allowed range.
-    The object is immutable; use :meth:`replace` to derive a variant (a parameter study).
+    a wrong type, a non-finite or out-of-range value raises
+    :class:`coach_model.errors.ParameterError` naming the key, the value and the allowed range;
+    a missing required key raises its subclass :class:`coach_model.errors.MissingParameterError`
+    ("body_mass is required (...)"). Python and numpy real scalars (``int``, ``float``,
+    ``numpy.integer``, ``numpy.floating``) are accepted and stored as plain ``float``; booleans
+    are refused. The object is immutable; use :meth:`replace` to derive a variant (a parameter
+    study).
 
     Parameters
     ----------
@@ -96,8 +124,13 @@ class CoachParameters:
     contact_stiffness : float or None
         Wheel-rail junction stiffness per axle [N/m]. > 0, or ``None`` for rigid contact: the
         axles follow the track and their degrees of freedom are removed.
-    contact_damping : float
-        Wheel-rail junction viscous damping per axle [N s/m]. >= 0; unused with rigid contact.
+    contact_damping : float or None
+        Wheel-rail junction viscous damping per axle [N s/m]. >= 0; required with elastic
+        contact. With rigid contact (``contact_stiffness=None``) there is no wheel-rail damper:
+        leave it out or give ``None`` (``0`` is accepted and stored as ``None``); any other value
+        is refused rather than silently ignored, since it says the user expects a damper the
+        model does not have. ``replace(contact_stiffness=None)`` on a coach with a contact
+        damper therefore needs ``contact_damping=None`` too.
     seat_mass : float
         Mass of the seat + passenger oscillator [kg]. > 0.
     seat_stiffness : float
@@ -107,9 +140,14 @@ class CoachParameters:
     seat_position : float
         Position of the seat along the body, from the leading end [m]. 0 <= x <= body_length.
     axial_force : float
-        Axial force in the body from aerodynamic drag, tension positive [N]. Default 0. A
-        compression large enough to make the coach's stiffness matrix lose positive definiteness
-        (buckling on the suspension) is refused.
+        Axial force in the body from aerodynamic drag, tension positive [N]. Finite, default 0.
+        Here only a compression the coach certainly cannot carry is refused, by a closed-form
+        upper bound on its buckling load: ``-axial_force < k2 s^2 / (2 L)`` (secondary stiffness
+        ``k2``, bogie spacing ``s``, body length ``L``), the Rayleigh quotient of the body
+        pitching rigidly on the secondary springs with the bogies held. The exact check (the
+        coach's stiffness matrix must stay positive definite) needs the assembled stiffness and
+        is made by :func:`coach_model.model.build_model`; the buckling load itself is
+        :func:`coach_model.model.critical_compression`.
     crosswind_added_mass : float
         Distributed added mass on the body from a crosswind at large yaw [kg/m]. >= 0, default 0.
 
@@ -146,7 +184,9 @@ class CoachParameters:
     axle_mass: float = _spec("kg", "mass of one wheelset")
     contact_stiffness: float | None = _spec(
         "N/m", "wheel-rail stiffness per axle (null: rigid contact)", nullable=True)
-    contact_damping: float = _spec("N s/m", "wheel-rail damping per axle", strict=False)
+    contact_damping: float | None = _spec(
+        "N s/m", "wheel-rail damping per axle (null with rigid contact)",
+        None, strict=False, nullable=True)
     seat_mass: float = _spec("kg", "seat + passenger mass")
     seat_stiffness: float = _spec("N/m", "seat + passenger stiffness")
     seat_damping: float = _spec("N s/m", "seat + passenger damping", strict=False)
@@ -162,20 +202,16 @@ class CoachParameters:
             meta = f.metadata
             if value is None and meta["nullable"]:
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                allowed = "a real number" + (" or null" if meta["nullable"] else "")
-                raise ParameterError(f.name, value, f"{allowed} [{meta['unit']}]")
-            if not math.isfinite(value):
-                raise ParameterError(f.name, value, f"a finite number [{meta['unit']}]")
-            lo = meta["minimum"]
-            if meta["strict"] and not value > lo:
-                raise ParameterError(f.name, value, f"must be > {lo:g} {meta['unit']}")
-            if not meta["strict"] and value < lo:
-                raise ParameterError(f.name, value, f"must be >= {lo:g} {meta['unit']}")
-            object.__setattr__(self, f.name, float(value))
+            try:
+                number = real_number(f.name, value, **_bounds(meta))
+            except ParameterError as exc:
+                if not meta["nullable"]:
+                    raise
+                raise ParameterError(f.name, value, f"{exc.allowed} or null") from None
+            object.__setattr__(self, f.name, number)
+        self._check_contact_damping()
         self._check_geometry()
-        if self.axial_force < 0.0:
-            self._check_compression()
+        self._check_compression()
 
     # -- validation across parameters ------------------------------------------------------
     def _check_geometry(self) -> None:
@@ -196,16 +232,36 @@ class CoachParameters:
             raise ParameterError("seat_position", self.seat_position,
                                  f"must lie on the body: 0 <= x <= body_length = {L:g} m")
 
-    def _check_compression(self) -> None:
-        # Lazy import: the check needs the assembled stiffness, which depends on this module.
-        from .model.assembly import critical_compression
+    def _check_contact_damping(self) -> None:
+        damping = self.contact_damping
+        if self.rigid_contact:
+            if damping is not None and damping != 0.0:
+                raise ParameterError(
+                    "contact_damping", damping,
+                    "null with rigid contact (contact_stiffness = null has no wheel-rail "
+                    "damper): leave contact_damping out or set it to null; with replace(), "
+                    "pass contact_damping=None together with contact_stiffness=None")
+            object.__setattr__(self, "contact_damping", None)
+        elif damping is None:
+            raise ParameterError(
+                "contact_damping", None,
+                f"a finite real number >= 0 [N s/m] with elastic contact (contact_stiffness = "
+                f"{self.contact_stiffness:g} N/m); null only with rigid contact; with replace(), "
+                "give contact_damping together with contact_stiffness")
 
-        limit = critical_compression(self)
-        if -self.axial_force >= limit:
+    def _check_compression(self) -> None:
+        # Only the cheap closed-form bound: the exact buckling check needs the assembled
+        # stiffness and is made by build_model (the model layer depends on this module).
+        if self.axial_force >= 0.0:
+            return
+        bound = self.secondary_stiffness * self.bogie_spacing**2 / (2.0 * self.body_length)
+        if -self.axial_force >= bound:
             raise ParameterError(
                 "axial_force", self.axial_force,
-                f"compression must stay below the buckling load of the body on its suspension: "
-                f"axial_force > {-limit:.6g} N")
+                f"a compression below k2 s^2 / (2 L) = {bound:.6g} N, an upper bound on the "
+                "buckling load of the body on its suspension (the body pitching rigidly on the "
+                "secondary springs): axial_force > "
+                f"{-bound:.6g} N (build_model checks the exact buckling load)")
 
     # -- derived quantities ----------------------------------------------------------------
     @property
@@ -297,16 +353,23 @@ class CoachParameters:
         Returns
         -------
         CoachParameters
+
+        Raises
+        ------
+        ParameterError
+            Invalid JSON, a key given more than once (named, with its values), or any parameter
+            refused by the class. A missing or unreadable file raises ``OSError``.
         """
+        name = os.fspath(path)
         try:
             with open(path, encoding="utf-8") as handle:
-                data = json.load(handle)
+                data = json.load(handle, object_pairs_hook=functools.partial(_unique_keys, name))
         except json.JSONDecodeError as exc:
-            raise ParameterError("parameters file", os.fspath(path),
+            raise ParameterError("parameters file", name,
                                  f"valid JSON ({exc.msg} at line {exc.lineno} column "
                                  f"{exc.colno})") from None
         except UnicodeDecodeError:
-            raise ParameterError("parameters file", os.fspath(path),
+            raise ParameterError("parameters file", name,
                                  "a UTF-8 text file holding JSON") from None
         return cls.from_dict(data)
 
@@ -323,6 +386,20 @@ class CoachParameters:
             handle.write("\n")
 
 
+def _unique_keys(path: str, pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """``json.load`` object hook: the object as a dict, refusing a key given more than once."""
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            values = [v for k, v in pairs if k == key]
+            raise ParameterError(
+                key, values, "each key once in a parameters file",
+                message=f"{key} is given {len(values)} times in the parameters file {path} "
+                        f"(values {', '.join(map(repr, values))}): give each key once")
+        out[key] = value
+    return out
+
+
 _dataclass_init = CoachParameters.__init__
 
 
@@ -334,8 +411,11 @@ def _checked_init(self: CoachParameters, **kwargs: Any) -> None:
                                  f"unknown key; the known keys are: {', '.join(names)}")
     for name, f in names.items():
         if f.default is dataclasses.MISSING and name not in kwargs:
-            raise ParameterError(name, "<missing>",
-                                 f"a required key [{f.metadata['unit']}]: {f.metadata['meaning']}")
+            raise MissingParameterError(name, _allowed(f.metadata))
+    if "contact_damping" not in kwargs and kwargs.get("contact_stiffness") is not None:
+        raise MissingParameterError(
+            "contact_damping", "with elastic contact: wheel-rail damping per axle [N s/m], >= 0; "
+            "leave it out only with rigid contact, contact_stiffness = null")
     _dataclass_init(self, **kwargs)
 
 
@@ -350,9 +430,12 @@ def _info() -> dict[str, dict[str, Any]]:
         required = f.default is dataclasses.MISSING
         out[f.name] = {"unit": f.metadata["unit"], "meaning": f.metadata["meaning"],
                        "required": required,
-                       "default": None if required else f.default}
+                       "default": None if required else f.default,
+                       "allowed": _allowed(f.metadata)}
     return out
 
 
-#: Unit, meaning, requiredness and default of every parameter key, in declaration order.
+#: Unit, meaning, requiredness, default and allowed range (text) of every parameter key, in
+#: declaration order. ``contact_damping`` is not ``required`` because rigid contact has none; with
+#: elastic contact it must be given.
 PARAMETER_INFO: dict[str, dict[str, Any]] = _info()

@@ -70,13 +70,24 @@ def modern_coach(**changes: Any) -> CoachParameters:
     Parameters
     ----------
     **changes
-        Parameters to override, keyed and in units as :class:`CoachParameters`.
+        Parameters to override, keyed and in units as :class:`CoachParameters`. Rigid contact,
+        ``contact_stiffness=None``, without a ``contact_damping`` of its own drops the preset's
+        wheel-rail damper (rigid contact has none). :meth:`CoachParameters.replace` does not do
+        this: there the damper was the caller's, and leaving it would be refused.
 
     Returns
     -------
     CoachParameters
+
+    Examples
+    --------
+    >>> modern_coach(contact_stiffness=None).contact_damping is None
+    True
     """
     values = {key: value for key, (value, _unit, _source) in MODERN_COACH_TABLE.items()}
+    if "contact_stiffness" in changes and changes["contact_stiffness"] is None \
+            and "contact_damping" not in changes:
+        del values["contact_damping"]
     values.update(changes)
     return CoachParameters.from_dict(values)
 

@@ -12,13 +12,16 @@ from coach_model import build_model, presets
 from coach_model.errors import ParameterError
 from coach_model.model import critical_compression
 
+#: Rigid wheel-rail contact: no contact spring, hence no contact damper either.
+RIGID = {"contact_stiffness": None, "contact_damping": None}
+
 CONFIGS = [(body, seat, rigid) for body in ("beam", "lumped") for seat in (True, False)
            for rigid in (False, True)]
 
 
 def make(params, body, seat, rigid, n_elements=7):
     if rigid:
-        params = params.replace(contact_stiffness=None)
+        params = params.replace(**RIGID)
     return build_model(params, body=body, n_elements=n_elements, seat=seat)
 
 
@@ -163,7 +166,7 @@ def test_static_point_load_at_mid_body(preset, n_elements, rigid):
     """A force F at L/2: each pivot carries F/2 (statics), so each pivot sinks F/2 times the series
     compliance. With every load and support on a node (50 elements of 0.5 m), Hermite elements are
     exact, and the centre sinks further by the simply supported span's F s^3 / (48 EI)."""
-    p = preset.replace(contact_stiffness=None) if rigid else preset
+    p = preset.replace(**RIGID) if rigid else preset
     model = build_model(p, n_elements=n_elements, seat=False)
     F = -1.0e4
     L, s = p.body_length, p.bogie_spacing
@@ -217,7 +220,7 @@ def test_body_displacement_matrix_bad_x(beam_model, x):
 # -- rigid against very stiff contact ------------------------------------------------------------
 @pytest.mark.parametrize("body", ["beam", "lumped"])
 def test_rigid_contact_is_the_limit_of_stiff_contact(preset, body):
-    rigid = build_model(preset.replace(contact_stiffness=None), body=body)
+    rigid = build_model(preset.replace(**RIGID), body=body)
     stiff = build_model(preset.replace(contact_stiffness=1e13), body=body)
     assert stiff.n_dof - rigid.n_dof == 4
     f_rigid = np.sqrt(scipy.linalg.eigh(rigid.K, rigid.M, eigvals_only=True))
@@ -229,7 +232,7 @@ def test_rigid_contact_is_the_limit_of_stiff_contact(preset, body):
 
 
 def test_rigid_contact_input_drives_the_primary_suspension(preset):
-    model = build_model(preset.replace(contact_stiffness=None), body="lumped", seat=False)
+    model = build_model(preset.replace(**RIGID), body="lumped", seat=False)
     Ku = model.track_displacement_input
     # Each axle's input acts on its bogie only, with the primary stiffness and its lever arm.
     for i, xa in enumerate(preset.axle_positions):
@@ -257,9 +260,75 @@ def test_axial_force_enters_the_stiffness_as_p_l_in_rigid_pitch(preset, body):
 def test_compression_just_below_the_limit_builds_positive_definite(preset):
     limit = critical_compression(preset)
     coach = preset.replace(axial_force=-0.999 * limit)
-    for body, n in (("beam", 7), ("beam", 24), ("lumped", 7)):
+    for body, n in (("beam", 7), ("beam", 24), ("beam", 60), ("lumped", 7)):
         model = build_model(coach, body=body, n_elements=n)
         assert np.linalg.eigvalsh(model.K).min() > 0
+
+
+@pytest.mark.parametrize(("body", "n_elements"), [("beam", 7), ("beam", 1), ("beam", 24),
+                                                  ("lumped", 7)])
+@pytest.mark.parametrize("factor", [1.0001, 1.01, 1.15])
+def test_compression_beyond_buckling_is_refused_by_build_model(preset, body, n_elements, factor):
+    """The parameters object accepts the compression (below its closed-form bound k2 s^2/(2L),
+    18 % above the buckling load on the preset); build_model refuses it for every body model,
+    naming axial_force and the limit, since the coach itself (its flexible body) buckles. The
+    limit here is the rigid body's closed form, within 0.3 % above the flexible one."""
+    rigid = lumped_critical_compression(preset)
+    force = -factor * rigid
+    coach = preset.replace(axial_force=force)  # no error yet
+    assert coach.axial_force == force
+    with pytest.raises(ParameterError) as exc:
+        build_model(coach, body=body, n_elements=n_elements)
+    assert exc.value.key == "axial_force"
+    assert exc.value.value == force
+    assert "axial_force" in str(exc.value) and "buckling" in str(exc.value)
+    # The limit quoted is the buckling load, within the flexible body's 0.3 % of the rigid one.
+    quoted = float(str(exc.value).split("axial_force > ")[1].split(" N")[0])
+    assert -quoted == pytest.approx(rigid, rel=5e-3)
+
+
+def test_lumped_model_of_a_coach_whose_flexible_body_buckles_is_refused(preset):
+    """Between the flexible body's buckling load and the rigid body's, the lumped model itself
+    is still positive definite, but the coach is not: refused."""
+    flexible, rigid = critical_compression(preset), lumped_critical_compression(preset)
+    assert flexible < rigid
+    coach = preset.replace(axial_force=-0.5 * (flexible + rigid))
+    with pytest.raises(ParameterError) as exc:
+        build_model(coach, body="lumped")
+    assert exc.value.key == "axial_force"
+
+
+def beam_buckling_load(p, n_elements: int) -> float:
+    """Buckling load of the seatless n-element beam model: the smallest P with K0 - P KG
+    singular, from the assembled matrices at two axial forces (K is linear in P)."""
+    base = build_model(p, n_elements=n_elements, seat=False)
+    unit = build_model(p.replace(axial_force=1e4), n_elements=n_elements, seat=False)
+    KG = (unit.K - base.K) / 1e4
+    mu = scipy.linalg.eigh(KG, base.K, eigvals_only=True)
+    return 1.0 / mu[-1]
+
+
+def test_the_model_s_own_mesh_is_checked_too(preset, monkeypatch):
+    """Finite elements overestimate buckling loads, so a finer mesh can be indefinite below the
+    reference mesh's load. On the preset 24 elements are converged to 1e-7, below the solver's
+    noise; with the reference coarsened to 1 element (0.07 % stiffer than 7), a force between
+    the two loads passes the reference check and must be caught by the 7-element model's own."""
+    import coach_model.model.assembly as assembly
+
+    one, seven = beam_buckling_load(preset, 1), beam_buckling_load(preset, 7)
+    assert seven < one
+    monkeypatch.setattr(assembly, "_CRITICAL_MESH", 1)
+    coach = preset.replace(axial_force=-0.5 * (one + seven))
+    assert build_model(coach, n_elements=1).n_dof == 2 * 2 + 9  # the 1-element model carries it
+    with pytest.raises(ParameterError, match="7 elements") as exc:
+        build_model(coach, n_elements=7)
+    assert exc.value.key == "axial_force"
+
+
+def test_tension_of_any_size_builds(preset):
+    limit = critical_compression(preset)
+    model = build_model(preset.replace(axial_force=10.0 * limit))
+    assert np.linalg.eigvalsh(model.K).min() > 0
 
 
 def lumped_critical_compression(p) -> float:
@@ -310,13 +379,38 @@ def test_crosswind_added_mass_is_translational_only(preset):
     ({"n_elements": 0}, "n_elements"), ({"n_elements": 501}, "n_elements"),
     ({"n_elements": 2.5}, "n_elements"), ({"n_elements": True}, "n_elements"),
     ({"n_elements": "7"}, "n_elements"), ({"n_elements": -3}, "n_elements"),
+    ({"n_elements": 7.0}, "n_elements"), ({"n_elements": np.True_}, "n_elements"),
     ({"seat": 1}, "seat"), ({"seat": "yes"}, "seat"), ({"seat": None}, "seat"),
+    ({"seat": np.int64(1)}, "seat"), ({"body": "lumped", "seat": 0}, "seat"),
 ])
 def test_build_model_bad_options(preset, kwargs, key):
     with pytest.raises(ParameterError) as exc:
         build_model(preset, **kwargs)
     assert exc.value.key == key
     assert key in str(exc.value)
+
+
+def test_build_model_options_are_keyword_only(preset):
+    with pytest.raises(TypeError):
+        build_model(preset, "lumped")  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        build_model(preset, "beam", 7)  # type: ignore[misc]
+
+
+def test_build_model_defaults_are_the_25_dof_beam_with_seat(preset):
+    model = build_model(preset)
+    assert (model.body, model.n_elements, model.has_seat, model.n_dof) == ("beam", 7, True, 25)
+
+
+def test_build_model_accepts_numpy_scalars_for_options(preset):
+    model = build_model(preset, n_elements=np.int64(3), seat=np.False_)
+    assert model.n_elements == 3 and type(model.n_elements) is int
+    assert not model.has_seat
+    assert model.n_dof == 2 * 4 + 8
+
+
+def test_lumped_body_ignores_the_element_count(preset):
+    assert build_model(preset, body="lumped", n_elements=0).n_elements is None
 
 
 def test_build_model_needs_parameters(preset):

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import json
 import math
+import pickle
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from coach_model import PARAMETER_INFO, CoachParameters, presets
-from coach_model.errors import CoachModelError, ParameterError
-from coach_model.model import critical_compression
+from coach_model.errors import CoachModelError, MissingParameterError, ParameterError
 
 MASS_KEYS = ["body_mass", "bogie_mass", "bogie_pitch_inertia", "axle_mass", "seat_mass"]
 STRICT_POSITIVE_KEYS = [
@@ -20,6 +23,8 @@ NON_NEGATIVE_KEYS = ["body_section_rotary_inertia", "body_damping_alpha", "body_
                      "secondary_damping", "primary_damping", "contact_damping", "seat_damping",
                      "crosswind_added_mass"]
 REQUIRED_KEYS = [k for k, info in PARAMETER_INFO.items() if info["required"]]
+#: Rigid wheel-rail contact: no contact spring, hence no contact damper either.
+RIGID = {"contact_stiffness": None, "contact_damping": None}
 
 
 def preset_dict():
@@ -54,6 +59,37 @@ def test_integers_are_accepted_and_stored_as_float():
 @pytest.mark.parametrize("key", ["contact_stiffness", "body_pitch_inertia"])
 def test_nullable_keys_accept_none(key):
     assert getattr(presets.modern_coach(**{key: None}), key) is None
+
+
+@pytest.mark.parametrize("value", [np.float64(32000.5), np.float32(32000.5), np.int64(32000),
+                                   np.int32(32000), np.uint16(32000), np.float16(2048.0)])
+def test_numpy_scalars_are_accepted_and_stored_as_plain_float(value):
+    coach = presets.modern_coach(body_mass=value)
+    assert type(coach.body_mass) is float
+    assert coach.body_mass == float(value)
+    # Stored plain: the file is written by the standard json module and reads back equal.
+    assert CoachParameters.from_dict(json.loads(json.dumps(coach.to_dict()))) == coach
+
+
+def test_numpy_scalars_for_nullable_and_signed_keys():
+    coach = presets.modern_coach(contact_stiffness=np.float64(1.5e9), axial_force=np.int64(-7),
+                                 body_pitch_inertia=np.float32(1.5e6))
+    assert type(coach.contact_stiffness) is float and coach.contact_stiffness == 1.5e9
+    assert type(coach.axial_force) is float and coach.axial_force == -7.0
+    assert type(coach.body_pitch_inertia) is float
+
+
+@pytest.mark.parametrize("value", [np.float64(-1.0), np.float32(math.nan), np.int64(0)])
+def test_numpy_scalars_are_range_checked_like_floats(value):
+    with pytest.raises(ParameterError) as exc:
+        presets.modern_coach(body_mass=value)
+    assert exc.value.key == "body_mass"
+
+
+def test_an_integer_too_large_for_a_float_is_refused_not_overflowed():
+    with pytest.raises(ParameterError) as exc:
+        presets.modern_coach(body_mass=10**400)
+    assert exc.value.key == "body_mass"
 
 
 def test_frozen():
@@ -108,11 +144,11 @@ def test_derived_quantities():
     assert 0.5 * (a[0] + a[1]) == pytest.approx(b1)
     assert list(a) == sorted(a)
     assert not c.rigid_contact
-    assert c.replace(contact_stiffness=None).rigid_contact
+    assert c.replace(**RIGID).rigid_contact
 
 
 # -- JSON and dicts ------------------------------------------------------------------------------
-@pytest.mark.parametrize("changes", [{}, {"contact_stiffness": None},
+@pytest.mark.parametrize("changes", [{}, RIGID,
                                      {"body_pitch_inertia": 1.7e6, "axial_force": -1e4},
                                      {"seat_position": 3.3, "crosswind_added_mass": 12.5}])
 def test_json_round_trip(tmp_path, changes):
@@ -140,6 +176,36 @@ def test_from_json_invalid_json(tmp_path):
     assert str(path) in str(exc.value)
 
 
+def test_rigid_contact_file_writes_contact_damping_null(tmp_path):
+    path = tmp_path / "rigid.json"
+    presets.modern_coach(**RIGID).to_json(path)
+    data = json.loads(path.read_text(encoding="utf-8"))
+    assert data["contact_stiffness"] is None
+    assert data["contact_damping"] is None
+
+
+def test_duplicate_key_in_a_file_is_refused_by_name(tmp_path):
+    text = json.dumps(preset_dict(), indent=2)
+    text = text.replace('"body_mass": 32000.0,', '"body_mass": 32000.0,\n  "body_mass": 31000.0,')
+    path = tmp_path / "twice.json"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ParameterError) as exc:
+        CoachParameters.from_json(path)
+    message = str(exc.value)
+    assert exc.value.key == "body_mass"
+    assert exc.value.value == [32000.0, 31000.0]
+    assert "body_mass" in message and "2 times" in message and str(path) in message
+    assert "32000.0" in message and "31000.0" in message
+
+
+def test_same_value_given_twice_is_refused_too(tmp_path):
+    path = tmp_path / "twice.json"
+    path.write_text('{"seat_mass": 80, "seat_mass": 80}', encoding="utf-8")
+    with pytest.raises(ParameterError) as exc:
+        CoachParameters.from_json(path)
+    assert exc.value.key == "seat_mass"
+
+
 @pytest.mark.parametrize("text", ["[1, 2, 3]", "42", '"a string"', "null"])
 def test_from_json_non_object(tmp_path, text):
     path = tmp_path / "bad.json"
@@ -157,6 +223,45 @@ def test_from_dict_refuses_non_mapping():
 def test_parameter_error_is_a_value_error():
     assert issubclass(ParameterError, CoachModelError)
     assert issubclass(ParameterError, ValueError)
+    assert issubclass(MissingParameterError, ParameterError)
+
+
+@pytest.mark.parametrize("error", [ParameterError("body_mass", -1.0, "> 0 [kg]"),
+                                   MissingParameterError("body_mass", "[kg], > 0"),
+                                   ParameterError("k", [1, 2], "once", message="k twice")])
+def test_errors_pickle_with_their_attributes(error):
+    again = pickle.loads(pickle.dumps(error))
+    assert type(again) is type(error)
+    assert (again.key, again.value, again.allowed, str(again)) == \
+        (error.key, error.value, error.allowed, str(error))
+
+
+def test_parameters_module_does_not_import_the_model():
+    """No import cycle: the parameters module imports nothing of the model layer, at any
+    level of its source (a lazy import inside a function included)."""
+    import coach_model.parameters
+
+    tree = ast.parse(Path(coach_model.parameters.__file__).read_text(encoding="utf-8"))
+    imported = [node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)]
+    imported += [alias.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                 for alias in node.names]
+    assert imported  # the walk saw the imports
+    assert not [name for name in imported if "model" in name.split(".")], imported
+
+
+def test_a_compressed_coach_runs_no_eigenproblem(monkeypatch):
+    """Making a compressed coach must not assemble or solve anything."""
+    import scipy.linalg
+
+    import coach_model.model.assembly as assembly
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("the parameters object called the model")
+
+    for module, name in ((assembly, "critical_compression"), (assembly, "_assemble"),
+                         (scipy.linalg, "eigh"), (np.linalg, "cholesky")):
+        monkeypatch.setattr(module, name, forbidden)
+    assert presets.modern_coach(axial_force=-5.0e6).axial_force == -5.0e6
 
 
 # -- presets -------------------------------------------------------------------------------------
@@ -199,10 +304,68 @@ def test_unknown_key():
 def test_missing_required_key(key):
     data = preset_dict()
     del data[key]
-    with pytest.raises(ParameterError) as exc:
+    with pytest.raises(MissingParameterError) as exc:
         CoachParameters.from_dict(data)
-    assert key in str(exc.value)
+    message = str(exc.value)
+    assert message.startswith(f"{key} is required (")
+    assert f"[{PARAMETER_INFO[key]['unit']}]" in message
+    assert "<missing>" not in message and "not allowed" not in message
     assert exc.value.key == key
+
+
+def test_missing_key_message_gives_unit_and_range():
+    data = preset_dict()
+    del data["body_mass"]
+    with pytest.raises(MissingParameterError) as exc:
+        CoachParameters.from_dict(data)
+    assert str(exc.value) == "body_mass is required (car body mass, total [kg], > 0)"
+
+
+# -- contact damping and rigid contact ------------------------------------------------------------
+@pytest.mark.parametrize("damping", [None, 0.0, 0, np.float64(0.0)])
+def test_rigid_contact_without_a_damper(damping):
+    coach = presets.modern_coach(contact_stiffness=None, contact_damping=damping)
+    assert coach.rigid_contact
+    assert coach.contact_damping is None
+
+
+def test_rigid_contact_may_leave_contact_damping_out():
+    data = {k: v for k, v in preset_dict().items() if k != "contact_damping"}
+    coach = CoachParameters.from_dict({**data, "contact_stiffness": None})
+    assert coach.contact_damping is None
+
+
+def test_the_preset_with_rigid_contact_drops_its_contact_damper():
+    assert presets.modern_coach(contact_stiffness=None).contact_damping is None
+
+
+@pytest.mark.parametrize("damping", [5.0e4, 1e-6, np.float32(3.0)])
+def test_a_contact_damper_with_rigid_contact_is_refused(damping):
+    with pytest.raises(ParameterError) as exc:
+        presets.modern_coach(contact_stiffness=None, contact_damping=damping)
+    assert_names(exc, "contact_damping", damping)
+    assert "null" in exc.value.allowed and "leave contact_damping out" in exc.value.allowed
+
+
+def test_replace_to_rigid_contact_says_to_pass_contact_damping_none():
+    coach = presets.modern_coach()
+    with pytest.raises(ParameterError) as exc:
+        coach.replace(contact_stiffness=None)
+    assert_names(exc, "contact_damping", 5.0e4)
+    assert "contact_damping=None together with contact_stiffness=None" in str(exc.value)
+    assert coach.replace(**RIGID).rigid_contact
+
+
+def test_elastic_contact_needs_contact_damping():
+    rigid = presets.modern_coach(**RIGID)
+    with pytest.raises(ParameterError) as exc:
+        rigid.replace(contact_stiffness=2e9)
+    assert_names(exc, "contact_damping", None)
+    assert rigid.replace(contact_stiffness=2e9, contact_damping=0.0).contact_damping == 0.0
+    data = {k: v for k, v in preset_dict().items() if k != "contact_damping"}
+    with pytest.raises(MissingParameterError) as missing:
+        CoachParameters.from_dict(data)
+    assert str(missing.value).startswith("contact_damping is required (with elastic contact")
 
 
 @pytest.mark.parametrize("key", ["body_mass", "wheelbase", "contact_stiffness", "seat_position",
@@ -261,15 +424,31 @@ def test_bogies_that_do_not_fit(changes, key):
     assert_names(exc, key, changes[key])
 
 
-def test_too_much_compression_is_refused_and_just_below_is_accepted():
+def pitch_bound(p) -> float:
+    """Rayleigh quotient of the body pitching rigidly on the secondary springs, bogies held:
+    stiffness 2 k2 (s/2)^2 over the geometric stiffness L per unit force."""
+    return 2.0 * p.secondary_stiffness * (p.bogie_spacing / 2.0) ** 2 / p.body_length
+
+
+def test_the_parameters_refuse_only_compression_beyond_the_closed_form_bound():
+    """k2 s^2 / (2 L) = 8.6e5 * 19^2 / 50 = 6.2092e6 N on the preset, typed in by hand."""
     coach = presets.modern_coach()
-    limit = critical_compression(coach)
-    assert limit > 0
+    assert pitch_bound(coach) == pytest.approx(6.2092e6, rel=1e-12)
     with pytest.raises(ParameterError) as exc:
-        coach.replace(axial_force=-1.0001 * limit)
-    assert_names(exc, "axial_force", -1.0001 * limit)
+        coach.replace(axial_force=-6.2092e6)
+    assert_names(exc, "axial_force", -6.2092e6)
+    assert "build_model" in str(exc.value)
     with pytest.raises(ParameterError):
-        coach.replace(axial_force=-10.0 * limit)
-    assert coach.replace(axial_force=-0.999 * limit).axial_force == -0.999 * limit
+        coach.replace(axial_force=-1e9)
+    # Below the bound the object is made; the exact check is build_model's (tests/test_model).
+    assert coach.replace(axial_force=-6.2e6).axial_force == -6.2e6
     # Tension of any size is fine.
-    assert coach.replace(axial_force=10.0 * limit).axial_force == 10.0 * limit
+    assert coach.replace(axial_force=1e12).axial_force == 1e12
+
+
+def test_the_bound_follows_the_suspension_and_geometry():
+    softer = presets.modern_coach(secondary_stiffness=1e5, bogie_spacing=10.0, body_length=20.0)
+    bound = 1e5 * 10.0**2 / 40.0
+    with pytest.raises(ParameterError):
+        softer.replace(axial_force=-bound * (1 + 1e-9))
+    assert softer.replace(axial_force=-bound * (1 - 1e-9)).axial_force < 0

@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
 from ..parameters import CoachParameters
+from ..validation import check_bool, check_int
 from .elements import (
     assemble_elements,
     beam_interpolation_matrix,
@@ -44,7 +45,7 @@ from .elements import (
 )
 from .rigid import rigid_point_vectors
 
-__all__ = ["CoachModel", "build_model", "critical_compression"]
+__all__ = ["MAX_ELEMENTS", "CoachModel", "build_model", "critical_compression"]
 
 BodyKind = Literal["beam", "lumped"]
 
@@ -288,17 +289,21 @@ def _assemble(params: CoachParameters, body: BodyKind, n_elements: int | None, s
                 seat_dof=top.seat_dof, body_elastic_stiffness=body_elastic)
 
 
-def _check_options(body: object, n_elements: object, seat: object) -> None:
+#: Largest number of beam elements :func:`build_model` accepts.
+MAX_ELEMENTS = 500
+
+
+def _check_options(body: object, n_elements: object, seat: object) -> int | None:
+    """Validated options; returns the element count (``None`` for the lumped body)."""
     if body not in ("beam", "lumped"):
         raise ParameterError("body", body, "'beam' or 'lumped'")
-    if body == "beam" and (isinstance(n_elements, bool) or not isinstance(n_elements, int)
-                           or not 1 <= n_elements <= 500):
-        raise ParameterError("n_elements", n_elements, "an integer, 1 <= n_elements <= 500")
-    if not isinstance(seat, bool):
-        raise ParameterError("seat", seat, "True or False")
+    check_bool("seat", seat)
+    if body == "lumped":
+        return None
+    return check_int("n_elements", n_elements, minimum=1, maximum=MAX_ELEMENTS)
 
 
-def build_model(params: CoachParameters, body: BodyKind = "beam", n_elements: int = 7, *,
+def build_model(params: CoachParameters, *, body: BodyKind = "beam", n_elements: int = 7,
                 seat: bool = True) -> CoachModel:
     """Assemble the coach's mass, damping and stiffness matrices and its track input matrices.
 
@@ -309,9 +314,10 @@ def build_model(params: CoachParameters, body: BodyKind = "beam", n_elements: in
     body : {"beam", "lumped"}, optional
         Flexible finite-element car body (Euler-Bernoulli beam with rotary inertia, N equal
         Hermite elements) or rigid (lumped) body in bounce and pitch. Default ``"beam"``.
+        Keyword-only, like every option.
     n_elements : int, optional
-        Number of beam elements, 1 to 500 (ignored for the lumped body). Default 7, the thesis's
-        mesh.
+        Number of beam elements, 1 to 500 inclusive (not used for the lumped body). Default 7,
+        the thesis's mesh.
     seat : bool, optional
         Include the seat + passenger oscillator. Default True.
 
@@ -324,8 +330,24 @@ def build_model(params: CoachParameters, body: BodyKind = "beam", n_elements: in
     Raises
     ------
     ParameterError
-        For an unknown body kind, a bad element count, or an axial compression that makes this
-        mesh's stiffness matrix lose positive definiteness.
+        For an unknown body kind, a bad element count or seat flag, or (key ``axial_force``) a
+        compression the coach cannot carry.
+
+    Notes
+    -----
+    The stability check of a compression (``axial_force < 0``) is made here, not by
+    :class:`CoachParameters` (which refuses only compressions beyond a closed-form upper bound):
+    the coach's stiffness ``K_0 + P K_G`` must stay positive definite
+
+    1. for the coach itself, independently of the model asked for: the seatless beam on a fine
+       reference mesh of 24 elements, whose buckling load (:func:`critical_compression`) is
+       converged to about 1e-7 on the preset and lies below the lumped body's (the rigid body
+       has fewer freedoms); a lumped model of a coach whose flexible body buckles is refused too;
+    2. for the model being built (its own mesh, seat included), since a finer mesh buckles at a
+       slightly lower load.
+
+    Both are Cholesky factorisations, made only for a compression; the buckling load is computed
+    (a generalised eigenproblem) only to word the error.
 
     Examples
     --------
@@ -337,25 +359,45 @@ def build_model(params: CoachParameters, body: BodyKind = "beam", n_elements: in
     """
     if not isinstance(params, CoachParameters):
         raise ParameterError("params", type(params).__name__, "a CoachParameters object")
-    _check_options(body, n_elements, seat)
-    n_el = n_elements if body == "beam" else None
+    n_el = _check_options(body, n_elements, seat)
+    seat = bool(seat)
     parts = _assemble(params, body, n_el, seat, params.axial_force)
     if params.axial_force < 0.0:
-        # The parameters object checked the converged buckling load; guard this mesh too.
-        try:
-            np.linalg.cholesky(parts["K"])
-        except np.linalg.LinAlgError:
-            raise ParameterError(
-                "axial_force", params.axial_force,
-                f"a compression this {body} model with {n_el} elements can carry: its "
-                "stiffness matrix is not positive definite") from None
+        _check_stability(params, body, n_el, parts["K"])
     for key in ("M", "C", "K", "track_displacement_input", "track_velocity_input",
                 "body_dofs", "body_elastic_stiffness"):
         parts[key] = _frozen(parts[key])
     return CoachModel(params=params, body=body, n_elements=n_el, **parts)
 
 
-#: Beam mesh used to estimate the converged buckling load in :func:`critical_compression`.
+def _positive_definite(matrix: NDArray[np.float64]) -> bool:
+    try:
+        np.linalg.cholesky(matrix)
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def _check_stability(params: CoachParameters, body: BodyKind, n_elements: int | None,
+                     stiffness: NDArray[np.float64]) -> None:
+    """Refuse a compression the coach (reference mesh) or this model cannot carry."""
+    reference = _assemble(params, "beam", _CRITICAL_MESH, False, params.axial_force)["K"]
+    if not _positive_definite(reference):
+        limit = critical_compression(params)
+        raise ParameterError(
+            "axial_force", params.axial_force,
+            f"a compression below the buckling load of the body on its suspension, "
+            f"{limit:.6g} N: axial_force > {-limit:.6g} N")
+    if not _positive_definite(stiffness):
+        mesh = f" with {n_elements} elements" if n_elements else ""
+        raise ParameterError(
+            "axial_force", params.axial_force,
+            f"a compression this {body} model{mesh} can carry: its stiffness matrix is not "
+            "positive definite (a finer mesh buckles at a slightly lower load than the "
+            f"{_CRITICAL_MESH}-element reference)")
+
+
+#: Beam mesh of the converged buckling load (:func:`critical_compression`, :func:`build_model`).
 _CRITICAL_MESH = 24
 
 
@@ -364,9 +406,10 @@ def critical_compression(params: CoachParameters) -> float:
 
     The body on its suspension buckles (statically) when ``K_0 - P K_G1`` becomes singular,
     with ``K_0`` the stiffness without axial force and ``K_G1`` the geometric stiffness of a unit
-    tension. Evaluated for the lumped body and for the beam with a fine mesh of
-    ``_CRITICAL_MESH`` elements (finite elements overestimate buckling loads, so coarser meshes
-    carry slightly more); the smaller is returned. Every other parameter is taken as given.
+    tension. Evaluated for the lumped body and for the beam with a fine mesh of 24 elements,
+    without the seat (finite elements overestimate buckling loads, so coarser meshes carry
+    slightly more); the smaller is returned. Every other parameter is taken as given.
+    :func:`build_model` refuses compressions at or above this load.
 
     Parameters
     ----------
