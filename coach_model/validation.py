@@ -51,21 +51,13 @@ def _is_bool(value: object) -> bool:
 
 
 def _range_text(*, positive: bool, minimum: float | None, maximum: float | None) -> str:
-    """``' > 0'``, ``' >= a'``, ``' <= b'`` or ``' a <= x <= b'`` style text (may be empty)."""
-    lower = None
-    if minimum is not None:
-        lower = f">= {minimum:g}" if not positive or minimum > 0 else f"> 0 (and >= {minimum:g})"
-    elif positive:
-        lower = "> 0"
-    if lower is not None and maximum is not None:
-        if lower.startswith(">= "):
-            return f" from {minimum:g} to {maximum:g} inclusive"
-        return f" {lower} and <= {maximum:g}"
-    if lower is not None:
-        return f" {lower}"
-    if maximum is not None:
-        return f" <= {maximum:g}"
-    return ""
+    """``' > 0'``, ``' >= a'``, ``' <= b'``, ``' from a to b inclusive'`` (or empty)."""
+    inclusive_lower = minimum is not None and (not positive or minimum > 0.0)
+    if inclusive_lower and maximum is not None:
+        return f" from {minimum:g} to {maximum:g} inclusive"
+    lower = f">= {minimum:g}" if inclusive_lower else ("> 0" if positive else None)
+    parts = [part for part in (lower, None if maximum is None else f"<= {maximum:g}") if part]
+    return (" " + " and ".join(parts)) if parts else ""
 
 
 def real_number(key: str, value: object, *, unit: str, positive: bool = False,
