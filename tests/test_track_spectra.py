@@ -305,10 +305,90 @@ def test_factory_names():
     assert track_spectrum("german_low").level == "low"
     assert FRASpectrum(1).wavelength_range == (1.524, 304.8)
     assert "FRA" in FRASpectrum(1).name and FRASpectrum(1).description
-    for bad in ("FRA7", "sncf", 3):
+    for bad in ("FRA7", "sncf", 3, None, "FRA class 0", "german_medium", "white_noise"):
         with pytest.raises(ParameterError, match="allowed") as info:
             track_spectrum(bad)
         assert info.value.key == "name"
+
+
+EVERY_KIND_OF_SPECTRUM = [
+    *(FRASpectrum(c) for c in range(1, 7)),
+    GermanSpectrum("low"), GermanSpectrum("high"),
+    WhiteNoiseSpectrum(2.5e-7), WhiteNoiseSpectrum(1.0e4, kind="force"),
+    WhiteNoiseSpectrum(0.1), WhiteNoiseSpectrum(np.float32(0.1)),  # a level with 17 digits
+    WhiteNoiseSpectrum(1e-300), WhiteNoiseSpectrum(3, kind="displacement"),
+]
+
+
+@pytest.mark.parametrize("spectrum", EVERY_KIND_OF_SPECTRUM, ids=lambda s: s.name)
+def test_names_round_trip(spectrum):
+    again = track_spectrum(spectrum.name)
+    assert again == spectrum
+    assert type(again) is type(spectrum)
+    # The same spectrum, not just an equal label: same values.
+    if getattr(spectrum, "kind", "displacement") == "displacement":
+        assert again.spatial_psd(0.7) == spectrum.spatial_psd(0.7)
+    assert again.temporal_psd(5.0, speed=30.0) == spectrum.temporal_psd(5.0, speed=30.0)
+
+
+def test_spectrum_names_are_distinct():
+    names = [s.name for s in EVERY_KIND_OF_SPECTRUM]
+    assert len(set(names)) == len(names)
+
+
+@pytest.mark.parametrize(("name", "expected"), [
+    ("FRA class 4", FRASpectrum(4)), ("fra_class_6", FRASpectrum(6)), ("FRA-1", FRASpectrum(1)),
+    ("German low interference", GermanSpectrum("low")), ("GERMAN HIGH", GermanSpectrum("high")),
+    ("white_displacement:1e-6", WhiteNoiseSpectrum(1e-6)),
+    ("White Force: 1e4", WhiteNoiseSpectrum(1e4, kind="force")),
+    ("white noise displacement:2.5e-07", WhiteNoiseSpectrum(2.5e-7)),
+])
+def test_names_in_other_spellings(name, expected):
+    assert track_spectrum(name) == expected
+
+
+def test_white_noise_names_carry_kind_and_exact_level():
+    assert WhiteNoiseSpectrum(2.5e-7).name == "white_displacement:2.5e-07"
+    assert WhiteNoiseSpectrum(1.0e4, kind="force").name == "white_force:10000.0"
+    assert track_spectrum("white_force:10000").level == 1.0e4
+
+
+@pytest.mark.parametrize("name", ["white_force:0", "white_displacement:-1e-6",
+                                  "white_force:nan", "white_force:inf", "white_force:",
+                                  "white_displacement:abc", "white_force:1e-6 m"])
+def test_white_noise_names_with_a_bad_level(name):
+    with pytest.raises(ParameterError) as info:
+        track_spectrum(name)
+    assert info.value.key == "name"
+    assert "LEVEL" in info.value.allowed and "> 0" in info.value.allowed
+
+
+def test_tabulated_spectrum_cannot_be_looked_up_by_name():
+    table = TabulatedSpectrum([1.0, 10.0, 100.0], [1e-8, 1e-6, 1e-4])
+    assert table.name == "tabulated"
+    with pytest.raises(ParameterError) as info:
+        track_spectrum(table.name)
+    assert info.value.key == "name"
+    assert "TabulatedSpectrum" in info.value.allowed
+
+
+@pytest.mark.parametrize("name", ["FRA4", "FRA class 4", "german_high", "white_force:1.0"])
+def test_tabulated_spectrum_may_not_take_a_standard_name(name):
+    with pytest.raises(ParameterError) as info:
+        TabulatedSpectrum([1.0, 10.0], [1e-8, 1e-6], name=name)
+    assert info.value.key == "name"
+
+
+@pytest.mark.parametrize("name", ["", "  ", 3, None])
+def test_tabulated_spectrum_needs_a_label(name):
+    with pytest.raises(ParameterError) as info:
+        TabulatedSpectrum([1.0, 10.0], [1e-8, 1e-6], name=name)
+    assert info.value.key == "name"
+
+
+def test_tabulated_spectrum_keeps_a_free_label():
+    assert TabulatedSpectrum([1.0, 10.0], [1e-8, 1e-6], name="measured, line 4").name == \
+        "measured, line 4"
 
 
 def test_white_noise_displacement():

@@ -30,12 +30,12 @@ Secondary public code that cites the primary reports (the primary reports were n
 from __future__ import annotations
 
 import math
+import re
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
-import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
@@ -51,6 +51,7 @@ __all__ = [
     "GERMAN_ROUGHNESS",
     "TABULATED_CONVENTIONS",
     "TRACK_SPECTRUM_NAMES",
+    "WHITE_NOISE_NAMES",
     "FRASpectrum",
     "GermanSpectrum",
     "TabulatedSpectrum",
@@ -386,6 +387,14 @@ class TrackSpectrum(ABC):
 
     Subclasses implement :meth:`_spatial` (validated input) and may override
     :meth:`band_integrals` with a closed form.
+
+    Attributes
+    ----------
+    name : str
+        A short label (plot legends, result tables). For every spectrum the package defines by
+        its constants, ``track_spectrum(s.name) == s``: ``'FRA class 4'``, ``'German low
+        interference'``, ``'white_displacement:2.5e-07'``, ``'white_force:10000.0'``. A
+        :class:`TabulatedSpectrum`'s name is only its label: its table is not in the name.
     """
 
     name: str
@@ -463,6 +472,7 @@ class TrackSpectrum(ABC):
 
     def _band_integrals(self, edges: NDArray[np.float64]) -> NDArray[np.float64]:
         """Numerical default: adaptive quadrature in log space, ``dOmega = Omega du``."""
+        import scipy.integrate  # lazy: the import costs about 0.2 s, needed only here
 
         def integrand(u: float) -> float:
             omega_s = math.exp(u)
@@ -680,6 +690,12 @@ class WhiteNoiseSpectrum(TrackSpectrum):
         :meth:`variance` and :meth:`band_integrals` raise ParameterError (key ``kind``), and a
         track profile cannot be realised from it.
 
+    Attributes
+    ----------
+    name : str
+        ``'white_displacement:LEVEL'`` or ``'white_force:LEVEL'`` with the level's exact
+        ``repr``, so that ``track_spectrum(name)`` gives this spectrum back.
+
     Notes
     -----
     The variance of white noise over all frequencies is infinite; use a finite band.
@@ -694,7 +710,8 @@ class WhiteNoiseSpectrum(TrackSpectrum):
                                                            "m^2/(rad/m) or N^2/(rad/s)"))
         if self.kind not in ("displacement", "force"):
             raise ParameterError("kind", self.kind, "'displacement' or 'force'")
-        object.__setattr__(self, "name", f"white noise ({self.kind})")
+        # The level's repr round-trips exactly: track_spectrum(self.name) == self.
+        object.__setattr__(self, "name", f"white_{self.kind}:{self.level!r}")
 
     @property
     def description(self) -> str:
@@ -761,7 +778,10 @@ class TabulatedSpectrum(TrackSpectrum):
         False (default): a wavenumber outside the tabulated range raises ParameterError.
         True: the end segments' power laws are continued.
     name : str
-        A label.
+        A label for plots and results (default ``'tabulated'``), a non-empty string. It cannot
+        be read back by :func:`track_spectrum` (the table is not in the name), and the name of a
+        standard spectrum (``'FRA4'``, ``'german_low'``, ``'white_force:1.0'`` ...) is refused:
+        results labelled with it would claim a standard track.
 
     Attributes
     ----------
@@ -804,6 +824,12 @@ class TabulatedSpectrum(TrackSpectrum):
                                  f"one of {TABULATED_CONVENTIONS}")
         if not isinstance(self.extrapolate, bool):
             raise ParameterError("extrapolate", self.extrapolate, "True or False")
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ParameterError("name", self.name, "a non-empty label (str)")
+        if _standard_spectrum(self.name) is not None:
+            raise ParameterError("name", self.name,
+                                 "a label that is not the name of a standard spectrum "
+                                 f"({', '.join(TRACK_SPECTRUM_NAMES)}, white noise)")
         wavenumbers = TWO_PI / lam
         psd = vals * self._FACTORS[self.convention]
         order = np.argsort(wavenumbers)
@@ -880,37 +906,89 @@ class TabulatedSpectrum(TrackSpectrum):
 TRACK_SPECTRUM_NAMES = (
     "FRA1", "FRA2", "FRA3", "FRA4", "FRA5", "FRA6", "german_low", "german_high",
 )
-"""Names accepted by :func:`track_spectrum` (case, spaces, '-' and '_' are ignored)."""
+"""The standard track classes :func:`track_spectrum` knows (case, spaces, '-' and '_' ignored).
+
+It also reads the spectra's own names (``'FRA class 4'``, ``'German high interference'``) and
+white noise as ``'white_displacement:LEVEL'`` [m^2/(rad/m)] or ``'white_force:LEVEL'``
+[N^2/(rad/s)]; see :data:`WHITE_NOISE_NAMES`.
+"""
+
+WHITE_NOISE_NAMES = ("white_displacement:LEVEL", "white_force:LEVEL")
+"""Name forms of white noise for :func:`track_spectrum`; LEVEL a number > 0 (``1e-6``)."""
 
 
 def _normalise(name: str) -> str:
     return name.lower().replace(" ", "").replace("-", "").replace("_", "")
 
 
+_FRA_NAME = re.compile(r"fra(?:class)?([1-6])")
+_GERMAN_NAME = re.compile(r"german(low|high)(?:interference)?")
+_WHITE_NAME = re.compile(r"white(?:noise)?(displacement|force)")
+
+
+def _standard_spectrum(name: str) -> TrackSpectrum | None:
+    """The standard spectrum ``name`` denotes, or None when it denotes none."""
+    if not isinstance(name, str):
+        return None
+    head, colon, level = name.partition(":")
+    key = _normalise(head)
+    if not colon:
+        if match := _FRA_NAME.fullmatch(key):
+            return FRASpectrum(int(match.group(1)))
+        if match := _GERMAN_NAME.fullmatch(key):
+            return GermanSpectrum(match.group(1))
+        return None
+    if match := _WHITE_NAME.fullmatch(key):
+        kind = match.group(1)
+        unit, example = (("m^2/(rad/m)", "1e-06") if kind == "displacement"
+                         else ("N^2/(rad/s)", "10000"))
+        try:
+            return WhiteNoiseSpectrum(float(level), kind=kind)
+        except (ValueError, ParameterError):
+            raise ParameterError(
+                "name", name, f"white_{kind}:LEVEL with LEVEL a finite number > 0 [{unit}], "
+                f"e.g. 'white_{kind}:{example}'") from None
+    return None
+
+
 def track_spectrum(name: str) -> TrackSpectrum:
-    """A standard track spectrum by name.
+    """A standard track spectrum by name; reads back the ``name`` of every spectrum it makes.
 
     Parameters
     ----------
     name : str
-        One of :data:`TRACK_SPECTRUM_NAMES` ('FRA1' ... 'FRA6', 'german_low', 'german_high');
-        case, spaces, '-' and '_' are ignored ('fra 4', 'German-High').
+        One of :data:`TRACK_SPECTRUM_NAMES` ('FRA1' ... 'FRA6', 'german_low', 'german_high'),
+        a spectrum's own name ('FRA class 4', 'German low interference'), or white noise
+        'white_displacement:LEVEL' (track displacement, LEVEL [m^2/(rad/m)]) or
+        'white_force:LEVEL' (wheel-rail force, LEVEL [N^2/(rad/s)]), LEVEL a number > 0. Case,
+        spaces, '-' and '_' are ignored before the level ('fra 4', 'German-High',
+        'White Force: 1e4').
 
     Returns
     -------
     TrackSpectrum
+        ``track_spectrum(s.name) == s`` for every :class:`FRASpectrum`, :class:`GermanSpectrum`
+        and :class:`WhiteNoiseSpectrum`.
 
     Raises
     ------
     ParameterError
-        An unknown name (key ``name``).
+        An unknown name or a bad white-noise level (key ``name``). A
+        :class:`TabulatedSpectrum` cannot be looked up: its table is not in its name.
+
+    Examples
+    --------
+    >>> track_spectrum("FRA4").name
+    'FRA class 4'
+    >>> track_spectrum(track_spectrum("white_displacement:1e-6").name).level
+    1e-06
     """
-    if isinstance(name, str):
-        key = _normalise(name)
-        for canonical in TRACK_SPECTRUM_NAMES:
-            if key == _normalise(canonical):
-                if canonical.startswith("FRA"):
-                    return FRASpectrum(int(canonical[3:]))
-                return GermanSpectrum(canonical.split("_")[1])
-    raise ParameterError("name", name,
-                         f"a known track class: allowed {', '.join(TRACK_SPECTRUM_NAMES)}")
+    spectrum = _standard_spectrum(name)
+    if spectrum is not None:
+        return spectrum
+    known = ", ".join(TRACK_SPECTRUM_NAMES + WHITE_NOISE_NAMES)
+    allowed = f"a known track spectrum: allowed {known}"
+    if isinstance(name, str) and _normalise(name) == "tabulated":
+        allowed += ("; a tabulated spectrum is not looked up by name (its table is not in the "
+                    "name): build it with TabulatedSpectrum")
+    raise ParameterError("name", name, allowed)
