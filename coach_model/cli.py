@@ -7,25 +7,32 @@
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 Bad input (a missing file, invalid JSON, a parameter out of range, a bad option) exits with
-status 2 and a one-line message on standard error, never a traceback.
+status 2 and a one-line message on standard error naming the option or key as the user wrote it
+(``--speed``, ``--track``, ``--elements``, ``body_mass``), never a traceback. ``coach-model``
+without arguments prints the help (usage and commands) on standard error and exits with status 2.
+``preset --output FILE`` reports on standard error what it wrote and whether it replaced an
+existing file (standard output stays for data).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from .design import check_first_bending
-from .errors import CoachModelError
+from .errors import CoachModelError, ParameterError
 from .modal import damped_modes, undamped_modes
 from .model import build_model
+from .model.assembly import MAX_ELEMENTS
 from .parameters import CoachParameters
 from .presets import PRESETS, preset
 from .response.random import random_response
-from .track.spectra import track_spectrum
+from .track.spectra import TRACK_SPECTRUM_NAMES, WHITE_NOISE_NAMES, track_spectrum
+from .validation import MAX_SPEED, MIN_SPEED, check_int, check_speed
 
 __all__ = ["main"]
 
@@ -44,7 +51,7 @@ def _parser() -> argparse.ArgumentParser:
     modes.add_argument("--body", choices=("beam", "lumped"), default="beam",
                        help="flexible finite-element or rigid car body (default: beam)")
     modes.add_argument("--elements", type=int, default=7, metavar="N",
-                       help="number of beam elements, 1 to 500 (default: 7)")
+                       help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
     modes.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     modes.add_argument("--damped", action="store_true",
                        help="complex modes of the damped coach (first-order form)")
@@ -52,9 +59,10 @@ def _parser() -> argparse.ArgumentParser:
     ride = sub.add_parser("ride", help="r.m.s. response of a coach on a random track")
     ride.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
     ride.add_argument("--speed", type=float, required=True, metavar="V",
-                      help="running speed [m/s], > 0")
+                      help=f"running speed [m/s], {MIN_SPEED:g} to {MAX_SPEED:g}")
     ride.add_argument("--track", default="german_low", metavar="NAME",
-                      help="track spectrum: FRA1 .. FRA6, german_low, german_high "
+                      help="track spectrum: "
+                           f"{', '.join(TRACK_SPECTRUM_NAMES + WHITE_NOISE_NAMES)} "
                            "(default: german_low)")
     ride.add_argument("--outputs", nargs="+", metavar="NAME", default=None,
                       help="output names (default: body acceleration at the leading end, "
@@ -64,7 +72,7 @@ def _parser() -> argparse.ArgumentParser:
     ride.add_argument("--body", choices=("beam", "lumped"), default="beam",
                       help="flexible finite-element or rigid car body (default: beam)")
     ride.add_argument("--elements", type=int, default=7, metavar="N",
-                      help="number of beam elements, 1 to 500 (default: 7)")
+                      help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
     ride.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     ride.add_argument("--json", action="store_true", help="print one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
@@ -73,6 +81,40 @@ def _parser() -> argparse.ArgumentParser:
     pre.add_argument("--output", "-o", metavar="FILE",
                      help="file to write (default: standard output)")
     return parser
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Check the options by the names the user typed, before any file is read."""
+    if args.command in ("modes", "ride"):
+        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+    if args.command == "ride":
+        check_speed(args.speed, name="--speed")
+        try:
+            args.spectrum = track_spectrum(args.track)
+        except ParameterError as exc:
+            raise ParameterError("--track", args.track, exc.allowed) from None
+
+
+def _write_preset(args: argparse.Namespace) -> None:
+    params = preset(args.name)
+    if not args.output:
+        sys.stdout.write(json.dumps(params.to_dict(), indent=2) + "\n")
+        return
+    existed = os.path.lexists(args.output)
+    try:
+        params.to_json(args.output)
+    except OSError as exc:
+        raise _WriteError(args.output, exc) from None
+    action = "replaced the existing file" if existed else "new file"
+    sys.stderr.write(f"coach-model: wrote preset {args.name} to {args.output} ({action})\n")
+
+
+class _WriteError(Exception):
+    """A file could not be written (worded "cannot write", unlike a file that cannot be read)."""
+
+    def __init__(self, path: str, error: OSError) -> None:
+        reason = error.strerror or type(error).__name__
+        super().__init__(f"cannot write {path}: {reason}")
 
 
 def _modes_result(args: argparse.Namespace) -> dict[str, Any]:
@@ -108,7 +150,7 @@ def _ride_result(args: argparse.Namespace) -> dict[str, Any]:
         outputs = [f"body_acceleration@{x:g}" for x in (0.0, L / 2, L)]
         if model.has_seat:
             outputs.append("seat_acceleration")
-    response = random_response(model, track_spectrum(args.track), outputs, speed=args.speed,
+    response = random_response(model, args.spectrum, outputs=outputs, speed=args.speed,
                                method=args.method)
     return {"body": model.body, "n_dof": model.n_dof, "speed": response.speed,
             "track": response.spectrum_name, "method": response.method,
@@ -159,21 +201,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         Exit status: 0 on success (and for ``--help``), 2 on bad input (the one-line message
-        goes to standard error).
+        goes to standard error) and when no arguments are given (the help goes to standard
+        error).
     """
     parser = _parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not argv:  # no command at all: show what there is
+        sys.stderr.write(parser.format_help())
+        return 2
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2, message printed)
         return int(exc.code or 0)
     try:
+        _check_options(args)
         if args.command == "preset":
-            params = preset(args.name)
-            text = json.dumps(params.to_dict(), indent=2) + "\n"
-            if args.output:
-                params.to_json(args.output)
-            else:
-                sys.stdout.write(text)
+            _write_preset(args)
             return 0
         if args.command == "ride":
             result = _ride_result(args)
@@ -183,10 +226,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                 sys.stdout.write(_ride_table(result) + "\n")
             return 0
         result = _modes_result(args)
-    except (CoachModelError, OSError) as exc:
-        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    except (CoachModelError, OSError, _WriteError) as exc:
         if isinstance(exc, OSError):
-            message = f"cannot read {exc.filename}: {exc.strerror}"
+            reason = exc.strerror or type(exc).__name__
+            message = f"cannot read {exc.filename}: {reason}"
+        else:
+            message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         sys.stderr.write(f"coach-model: error: {message}\n")
         return 2
     if args.json:

@@ -135,7 +135,6 @@ def test_directory_instead_of_file(capsys, tmp_path):
     ["modes", "{f}", "--body", "flexible"],
     ["modes", "{f}", "--frobnicate"],
     ["launch"],
-    [],
 ])
 def test_bad_options(capsys, params_file, argv):
     argv = [a.format(f=params_file) for a in argv]
@@ -148,11 +147,113 @@ def test_bad_options(capsys, params_file, argv):
     assert_one_line_error(status, out, err)
 
 
-def test_preset_to_file_loads_back(capsys, tmp_path):
+def test_no_arguments_prints_the_help_and_exits_2(capsys):
+    status, out, err = run(capsys, [])
+    assert status == 2
+    assert out == ""
+    assert err.startswith("usage: coach-model")
+    for command in ("modes", "ride", "preset"):
+        assert command in err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(("argv", "option"), [
+    (["modes", "{f}", "--elements", "0"], "--elements"),
+    (["modes", "{f}", "--elements", "501"], "--elements"),
+    (["ride", "{f}", "--speed", "30", "--elements", "-2"], "--elements"),
+    (["ride", "{f}", "--speed", "30", "--track", "FRA9"], "--track"),
+    (["ride", "{f}", "--speed", "1e-4"], "--speed"),
+    (["ride", "{f}", "--speed", "1e6"], "--speed"),
+    (["ride", "{f}", "--speed", "0"], "--speed"),
+    (["ride", "{f}", "--speed", "nan"], "--speed"),
+])
+def test_bad_option_values_name_the_option(capsys, params_file, argv, option):
+    status, out, err = run(capsys, [a.format(f=params_file) for a in argv])
+    assert_one_line_error(status, out, err)
+    assert f"error: {option} = " in err
+    assert "n_elements" not in err and "name =" not in err
+
+
+def test_bad_speed_gives_the_range(capsys, params_file):
+    status, out, err = run(capsys, ["ride", params_file, "--speed", "1e-4"])
+    assert_one_line_error(status, out, err)
+    assert "1 to 150 m/s" in err
+
+
+def test_bad_elements_gives_the_range(capsys, params_file):
+    status, out, err = run(capsys, ["modes", params_file, "--elements", "501"])
+    assert_one_line_error(status, out, err)
+    assert "1 to 500" in err
+
+
+def test_bad_track_lists_the_allowed_names(capsys, params_file):
+    status, out, err = run(capsys, ["ride", params_file, "--speed", "30", "--track", "FRA9"])
+    assert_one_line_error(status, out, err)
+    assert "'FRA9'" in err
+    for name in ("FRA1", "FRA6", "german_low", "german_high", "white_displacement:LEVEL"):
+        assert name in err
+
+
+def test_bad_options_are_reported_before_the_file_is_read(capsys, tmp_path):
+    missing = tmp_path / "missing.json"
+    status, out, err = run(capsys, ["ride", missing, "--speed", "1e-4"])
+    assert_one_line_error(status, out, err)
+    assert "--speed" in err
+
+
+@pytest.mark.parametrize("speed", ["1", "150"])
+def test_the_ends_of_the_speed_range_run(capsys, params_file, speed):
+    status, out, _ = run(capsys, ["ride", params_file, "--speed", speed, "--body", "lumped",
+                                  "--json"])
+    assert status == 0
+    assert json.loads(out)["speed"] == float(speed)
+
+
+def test_ride_reports_a_track_name_that_runs_again(capsys, params_file):
+    """The JSON's "track" is the spectrum's name, and --track takes it back."""
+    first = run(capsys, ["ride", params_file, "--speed", "30", "--track", "FRA4", "--body",
+                         "lumped", "--json"])
+    track = json.loads(first[1])["track"]
+    again = run(capsys, ["ride", params_file, "--speed", "30", "--track", track, "--body",
+                         "lumped", "--json"])
+    assert again[0] == 0
+    assert json.loads(again[1]) == json.loads(first[1])
+
+
+def test_ride_on_white_noise_by_name(capsys, params_file):
+    status, out, _ = run(capsys, ["ride", params_file, "--speed", "30", "--track",
+                                  "white_displacement:1e-7", "--body", "lumped", "--json"])
+    assert status == 0
+    result = json.loads(out)
+    assert result["track"] == "white_displacement:1e-07"
+    assert all(np.isfinite(result["rms"])) and all(r > 0 for r in result["rms"])
+
+
+def test_preset_to_file_loads_back_and_says_what_it_wrote(capsys, tmp_path):
     path = tmp_path / "p.json"
-    status, _out, err = run(capsys, ["preset", "-o", path])
-    assert status == 0 and err == ""
+    status, out, err = run(capsys, ["preset", "-o", path])
+    assert status == 0 and out == ""
+    assert err.count("\n") == 1
+    assert str(path) in err and "modern_coach" in err and "new file" in err
     assert CoachParameters.from_json(path) == presets.modern_coach()
+
+
+def test_preset_says_when_it_replaced_a_file(capsys, tmp_path):
+    path = tmp_path / "p.json"
+    path.write_text("old", encoding="utf-8")
+    status, out, err = run(capsys, ["preset", "modern_coach", "--output", path])
+    assert status == 0 and out == ""
+    assert "replaced the existing file" in err and str(path) in err
+    assert CoachParameters.from_json(path) == presets.modern_coach()
+
+
+@pytest.mark.parametrize("where", ["no_dir", "a_directory"])
+def test_preset_that_cannot_be_written(capsys, tmp_path, where):
+    path = tmp_path / "no" / "such" / "dir" / "x.json" if where == "no_dir" else tmp_path
+    status, out, err = run(capsys, ["preset", "modern_coach", "-o", path])
+    assert_one_line_error(status, out, err)
+    assert f"cannot write {path}: " in err
+    assert "cannot read" not in err
 
 
 def test_preset_to_stdout(capsys):
