@@ -309,9 +309,15 @@ class CoachParameters:
         Returns
         -------
         CoachParameters
-            The new, validated parameters.
+            The new, validated parameters. Making the contact rigid
+            (``contact_stiffness=None``) without a ``contact_damping`` of its own drops the
+            wheel-rail damper with the spring, as :func:`coach_model.presets.modern_coach` does;
+            an explicit damping value with a rigid contact is still refused.
         """
-        return self.from_dict({**self.to_dict(), **changes})
+        merged = {**self.to_dict(), **changes}
+        if (changes.get("contact_stiffness", 0.0) is None and "contact_damping" not in changes):
+            merged["contact_damping"] = None
+        return self.from_dict(merged)
 
     def to_dict(self) -> dict[str, float | None]:
         """The parameters as a flat dict keyed like the JSON file (SI units).

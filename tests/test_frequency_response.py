@@ -86,7 +86,8 @@ def test_equals_direct_solve(name, speed, input):
     model = MODELS[name]
     rng = np.random.default_rng(7)
     f = np.concatenate([[0.0], np.sort(rng.uniform(0.05, 100.0, 24))])
-    r = frequency_response(model, f, OUTPUTS, speed=speed, per_axle=True, input=input)
+    r = frequency_response(model, f, outputs=OUTPUTS, speed=speed, in_phase=speed is None,
+                           per_axle=True, input=input)
     values, per_axle = _direct(model, f, OUTPUTS, speed, input)
     assert isinstance(r, FrequencyResponse)
     assert r.values.shape == (f.size, len(OUTPUTS))
@@ -106,7 +107,8 @@ def test_equals_direct_solve(name, speed, input):
     error = np.abs(r.per_axle[band] - per_axle[band])
     assert np.all(error <= 1e-8 * np.abs(per_axle[band]) + 1e-10 * scale[None, :, None])
     # Without per_axle the same values.
-    alone = frequency_response(model, f, OUTPUTS, speed=speed, input=input)
+    alone = frequency_response(model, f, outputs=OUTPUTS, speed=speed, in_phase=speed is None,
+                               input=input)
     assert alone.per_axle is None
     assert np.all(np.abs(alone.values - r.values) <= 1e-12 * scale)
 
@@ -114,13 +116,14 @@ def test_equals_direct_solve(name, speed, input):
 def test_units_names_and_reuse_of_modes(beam_model):
     f = np.linspace(0.5, 30.0, 50)
     modes = damped_modes(beam_model)
-    a = frequency_response(beam_model, f, OUTPUTS, speed=40.0)
-    b = frequency_response(beam_model, f, output_set(beam_model, OUTPUTS), speed=40.0,
+    a = frequency_response(beam_model, f, outputs=OUTPUTS, speed=40.0)
+    b = frequency_response(beam_model, f, outputs=output_set(beam_model, OUTPUTS), speed=40.0,
                            modes=modes)
     np.testing.assert_array_equal(a.values, b.values)
     assert a.names == tuple(OUTPUTS)
     assert a.units[0] == "m/m" and a.units[1] == "(m/s^2)/m" and a.units[6] == "(rad/s)/m"
-    force = frequency_response(beam_model, f, ["seat_acceleration"], input="force")
+    force = frequency_response(beam_model, f, outputs=["seat_acceleration"], input="force",
+                               in_phase=True)
     assert force.units == ("(m/s^2)/N",)
     np.testing.assert_array_equal(a["seat_acceleration"], a.values[:, 3])
     np.testing.assert_allclose(a.angular_frequencies, 2 * np.pi * f)
@@ -132,12 +135,12 @@ def test_static_limit_follows_the_track(body, preset):
     """At 0 Hz, all axles in phase, every bounce DOF moves 1 m per m and nothing deflects."""
     model = build_model(preset, body=body)
     names = [f"dof:{label}" for label in model.dofs]
-    r = frequency_response(model, [0.0], names)
+    r = frequency_response(model, [0.0], outputs=names, in_phase=True)
     expected = np.array([0.0 if ("pitch" in d or "theta" in d) else 1.0 for d in model.dofs])
     np.testing.assert_allclose(r.values[0], expected, atol=1e-9)
-    deflections = frequency_response(model, [0.0], ["secondary_deflection_1",
+    deflections = frequency_response(model, [0.0], outputs=["secondary_deflection_1",
                                                     "primary_deflection_4",
-                                                    "contact_deflection_2"])
+                                                    "contact_deflection_2"], in_phase=True)
     np.testing.assert_allclose(deflections.values, 0.0, atol=1e-9)
 
 
@@ -179,8 +182,8 @@ def test_bounce_filtering_identity(body, contact, preset):
     names = [f"body_displacement@{centre}", f"body_acceleration@{centre}", "seat_acceleration"]
     f = np.linspace(0.2, 40.0, 301)
     w = 2 * np.pi * f
-    moving = frequency_response(model, f, names, speed=SPEED).values
-    in_phase = frequency_response(model, f, names).values
+    moving = frequency_response(model, f, outputs=names, speed=SPEED).values
+    in_phase = frequency_response(model, f, outputs=names, in_phase=True).values
     factor = (np.exp(-1j * w * (l_b + l_c) / SPEED) * np.cos(w * l_b / SPEED)
               * np.cos(w * l_c / SPEED))
     expected = in_phase * factor[:, None]
@@ -197,18 +200,19 @@ def test_pitch_filtering_identity(body, preset):
     f = np.linspace(0.2, 40.0, 301)
     w = 2 * np.pi * f
     if body == "lumped":
-        r = frequency_response(model, f, [name], speed=SPEED, per_axle=True)
+        r = frequency_response(model, f, outputs=[name], speed=SPEED, per_axle=True)
         h = r.per_axle[:, 0, :]
         moving = r.values[:, 0]
-        in_phase = frequency_response(model, f, [name]).values[:, 0]
+        in_phase = frequency_response(model, f, outputs=[name], in_phase=True).values[:, 0]
     else:
         # body_displacement at x minus at L - x: antisymmetric about the centre, like pitch.
         L = preset.body_length
         names = ["body_displacement@3.0", f"body_displacement@{L - 3.0}"]
-        r = frequency_response(model, f, names, speed=SPEED, per_axle=True)
+        r = frequency_response(model, f, outputs=names, speed=SPEED, per_axle=True)
         h = r.per_axle[:, 0, :] - r.per_axle[:, 1, :]
         moving = r.values[:, 0] - r.values[:, 1]
-        in_phase = (frequency_response(model, f, names).values @ np.array([1.0, -1.0]))
+        in_phase = (frequency_response(model, f, outputs=names,
+                                       in_phase=True).values @ np.array([1.0, -1.0]))
     scale = np.max(np.abs(h))
     # symmetry of the per-axle receptances
     np.testing.assert_allclose(h[:, 1], h[:, 0], rtol=0, atol=1e-9 * scale)
@@ -232,24 +236,26 @@ def test_filtering_zeros(preset, lumped_model, beam_model):
     grid = np.linspace(0.1, 30.0, 400)
 
     def peak(model, names):
-        return np.max(np.abs(frequency_response(model, grid, names, speed=v).values), axis=0)
+        return np.max(np.abs(frequency_response(model, grid, outputs=names, speed=v).values),
+                      axis=0)
 
     centre = f"body_displacement@{preset.body_length / 2}"
     for model in (lumped_model, beam_model):
         names = [centre, "seat_acceleration"]
-        at = frequency_response(model, bounce_zeros, names, speed=v).values
+        at = frequency_response(model, bounce_zeros, outputs=names, speed=v).values
         assert np.all(np.abs(at) < 1e-9 * peak(model, names))
-    at = frequency_response(lumped_model, pitch_zeros, ["dof:body pitch"], speed=v).values
+    at = frequency_response(lumped_model, pitch_zeros, outputs=["dof:body pitch"], speed=v).values
     assert np.all(np.abs(at) < 1e-9 * peak(lumped_model, ["dof:body pitch"]))
     body_names = ["body_acceleration@0", centre, "secondary_deflection_1", "dof:bogie 2 bounce"]
     for model in (lumped_model, beam_model):
-        at = frequency_response(model, bogie_zeros, body_names, speed=v).values
-        scale = np.max(np.abs(frequency_response(model, np.linspace(0.1, 60, 600), body_names,
+        at = frequency_response(model, bogie_zeros, outputs=body_names, speed=v).values
+        scale = np.max(np.abs(frequency_response(model, np.linspace(0.1, 60, 600),
+                                                 outputs=body_names,
                                                  speed=v).values), axis=0)
         assert np.all(np.abs(at) < 1e-9 * scale)
     # and not zero in between (the test can fail)
     between = frequency_response(lumped_model, bounce_zeros[:2] + 0.3 * v / (4 * l_c),
-                                 [centre], speed=v).values
+                                 outputs=[centre], speed=v).values
     assert np.all(np.abs(between) > 1e-3 * peak(lumped_model, [centre]))
 
 
@@ -261,9 +267,9 @@ def test_seat_transmissibility(speed, preset):
     model = build_model(params)
     x = params.seat_position
     f = np.linspace(0.0, 60.0, 241)
-    r = frequency_response(model, f, ["seat_displacement", f"body_displacement@{x}",
+    r = frequency_response(model, f, outputs=["seat_displacement", f"body_displacement@{x}",
                                       "seat_acceleration", f"body_acceleration@{x}"],
-                           speed=speed)
+                           speed=speed, in_phase=speed is None)
     m, k, c = params.seat_mass, params.seat_stiffness, params.seat_damping
     ratio = 2 * np.pi * f / np.sqrt(k / m)
     zeta = c / (2 * np.sqrt(k * m))
@@ -286,14 +292,14 @@ def test_seat_transmissibility(speed, preset):
                                  [[1.0, 2.0]], "abc"])
 def test_bad_frequencies(bad, lumped_model):
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, bad, ["seat_acceleration"])
+        frequency_response(lumped_model, bad, outputs=["seat_acceleration"], in_phase=True)
     assert info.value.key == "frequencies_hz"
 
 
 @pytest.mark.parametrize("bad", [0.0, -5.0, np.nan, np.inf, "fast", True])
 def test_bad_speed(bad, lumped_model):
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], ["seat_acceleration"], speed=bad)
+        frequency_response(lumped_model, [1.0], outputs=["seat_acceleration"], speed=bad)
     assert info.value.key == "speed"
 
 
@@ -301,24 +307,27 @@ def test_bad_speed(bad, lumped_model):
                                  "dof:no such dof", []])
 def test_bad_outputs(bad, lumped_model):
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], bad)
+        frequency_response(lumped_model, [1.0], outputs=bad, in_phase=True)
     assert info.value.key in ("output", "outputs")
 
 
 def test_other_bad_arguments(lumped_model, beam_model, preset):
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], ["seat_acceleration"], input="voltage")
+        frequency_response(lumped_model, [1.0], outputs=["seat_acceleration"], input="voltage",
+                           in_phase=True)
     assert info.value.key == "input"
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], ["seat_acceleration"],
-                           modes=damped_modes(beam_model))
+        frequency_response(lumped_model, [1.0], outputs=["seat_acceleration"],
+                           modes=damped_modes(beam_model), in_phase=True)
     assert info.value.key == "modes"
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], ["seat_acceleration"], per_axle="yes")
+        frequency_response(lumped_model, [1.0], outputs=["seat_acceleration"], per_axle="yes",
+                           in_phase=True)
     assert info.value.key == "per_axle"
     with pytest.raises(ParameterError) as info:
-        frequency_response(lumped_model, [1.0], output_set(beam_model, ["seat_acceleration"]))
+        frequency_response(lumped_model, [1.0], in_phase=True,
+                           outputs=output_set(beam_model, ["seat_acceleration"]))
     assert info.value.key == "outputs"
     rigid = build_model(preset.replace(contact_stiffness=None), body="lumped")
     with pytest.raises(ParameterError):
-        frequency_response(rigid, [1.0], ["contact_deflection_1"])
+        frequency_response(rigid, [1.0], outputs=["contact_deflection_1"], in_phase=True)

@@ -90,9 +90,10 @@ def relative(a, b):
 
 CASES = [
     # damped, input kind, initial conditions
-    pytest.param(True, {"frequency_hz": 1.3}, True, id="damped-in-phase-initial-conditions"),
+    pytest.param(True, {"frequency_hz": 1.3, "in_phase": True}, True,
+                 id="damped-in-phase-initial-conditions"),
     pytest.param(True, {"wavelength": 20.0, "speed": 25.0}, False, id="damped-travelling"),
-    pytest.param(False, {"frequency_hz": 3.1}, False, id="undamped-in-phase"),
+    pytest.param(False, {"frequency_hz": 3.1, "in_phase": True}, False, id="undamped-in-phase"),
     pytest.param(False, {"wavelength": 12.0, "speed": 30.0}, True,
                  id="undamped-travelling-initial-conditions"),
 ]
@@ -108,7 +109,10 @@ def test_matches_direct_integration(small_model, damped, kind, with_initial):
     t = np.linspace(0.0, 3.0, 601)
     r = harmonic_response(model, t, amplitude=AMPLITUDE, damped=damped,
                           initial_displacement=z0, initial_velocity=v0,
-                          positions=[0.0, 7.3, 25.0], **kind)
+                          outputs=["body_displacement@0", "body_displacement@7.3",
+                                   "body_displacement@25", "body_acceleration@0",
+                                   "body_acceleration@7.3", "body_acceleration@25",
+                                   "seat_displacement", "seat_acceleration"], **kind)
     if "speed" in kind:
         x = np.asarray(model.axle_positions)
         delays = (x - x[0]) / kind["speed"]
@@ -122,10 +126,10 @@ def test_matches_direct_integration(small_model, damped, kind, with_initial):
     assert relative(r.velocity, zd) < 1e-6
     assert relative(r.acceleration, zdd) < 1e-6
     B = model.body_displacement_matrix([0.0, 7.3, 25.0])
-    assert relative(r.body_displacement, z @ B.T) < 1e-6
-    assert relative(r.body_acceleration, zdd @ B.T) < 1e-6
-    assert relative(r.seat_displacement, z[:, model.seat_dof]) < 1e-6
-    assert relative(r.seat_acceleration, zdd[:, model.seat_dof]) < 1e-6
+    assert relative(r.values[:, :3], z @ B.T) < 1e-6
+    assert relative(r.values[:, 3:6], zdd @ B.T) < 1e-6
+    assert relative(r["seat_displacement"], z[:, model.seat_dof]) < 1e-6
+    assert relative(r["seat_acceleration"], zdd[:, model.seat_dof]) < 1e-6
 
 
 def test_elastic_contact_matches_direct_integration():
@@ -146,14 +150,15 @@ def test_elastic_contact_matches_direct_integration():
 # Steady state against a direct frequency-domain solve
 # --------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("kind", [{"frequency_hz": 2.7}, {"wavelength": 18.0, "speed": 45.0}],
+@pytest.mark.parametrize("kind", [{"frequency_hz": 2.7, "in_phase": True}, {"wavelength": 18.0,
+                                                                            "speed": 45.0}],
                          ids=["in-phase", "travelling"])
 def test_steady_state_equals_frequency_response(full_model, kind):
     model = full_model
     slowest = -np.max(damped_modes(model).eigenvalues.real)  # slowest decay rate [1/s]
     start = 40.0 / slowest  # transient down to e^-40
     t = start + np.linspace(0.0, 1.0, 301)
-    r = harmonic_response(model, t, amplitude=AMPLITUDE, **kind)
+    r = harmonic_response(model, t, amplitude=AMPLITUDE, outputs="seat_displacement", **kind)
     if "speed" in kind:
         x = np.asarray(model.axle_positions)
         tau = (x - x[0]) / kind["speed"]
@@ -173,7 +178,7 @@ def test_steady_state_equals_frequency_response(full_model, kind):
     # amplitude and phase of the seat, as a frequency response would report them
     seat = X[model.seat_dof]
     fitted = np.linalg.lstsq(np.column_stack([np.sin(omega * t), np.cos(omega * t)]),
-                             r.seat_displacement, rcond=None)[0]
+                             r["seat_displacement"], rcond=None)[0]
     assert np.hypot(*fitted) == pytest.approx(abs(seat), rel=1e-8)
     assert np.arctan2(fitted[1], fitted[0]) == pytest.approx(np.angle(seat), abs=1e-8)
 
@@ -187,15 +192,17 @@ def test_steady_state_amplitude_equals_the_package_frequency_response(full_model
     names = ["body_acceleration@0", "body_acceleration@12.5", "seat_acceleration",
              "secondary_deflection_2"]
     f = 2.5 if speed is None else 45.0 / 18.0
-    kind = {"frequency_hz": f} if speed is None else {"wavelength": 18.0, "speed": speed}
+    kind = {"frequency_hz": f, "in_phase": True} if speed is None else {"wavelength": 18.0,
+                                                                        "speed": speed}
     slowest = -np.max(damped_modes(model).eigenvalues.real)
     t = 40.0 / slowest + np.linspace(0.0, 2.0 / f, 401)
     r = harmonic_response(model, t, amplitude=AMPLITUDE, outputs=names, **kind)
-    H = frequency_response(model, [f], names, speed=speed).values[0]
+    H = frequency_response(model, [f], outputs=names, speed=speed,
+                           in_phase=speed is None).values[0]
     omega = 2 * np.pi * f
     expected = np.imag(AMPLITUDE * H[None, :] * np.exp(1j * omega * t)[:, None])
     scale = np.max(np.abs(expected), axis=0)
-    assert np.max(np.abs(r.output_values - expected) / scale) < 1e-7
+    assert np.max(np.abs(r.values - expected) / scale) < 1e-7
 
 
 # --------------------------------------------------------------------------------------------
@@ -210,7 +217,7 @@ def test_undamped_free_response_conserves_energy(full_model):
     v0 = 1e-2 * rng.standard_normal(n)
     t = np.sort(rng.uniform(0.0, 5.0, 3000))  # an irregular grid
     r = harmonic_response(model, t, amplitude=0.0, frequency_hz=1.0, damped=False,
-                          initial_displacement=z0, initial_velocity=v0)
+                          initial_displacement=z0, initial_velocity=v0, in_phase=True)
     z, zd = r.displacement, r.velocity
     energy = (0.5 * np.einsum("ti,ij,tj->t", zd, model.M, zd)
               + 0.5 * np.einsum("ti,ij,tj->t", z, model.K, z))
@@ -226,7 +233,7 @@ def test_damped_free_response_dissipates_what_the_dampers_absorb(small_model):
     z0, v0 = 1e-3 * rng.standard_normal(n), 1e-2 * rng.standard_normal(n)
     t = np.linspace(0.0, 1.0, 20001)
     r = harmonic_response(model, t, amplitude=0.0, frequency_hz=1.0,
-                          initial_displacement=z0, initial_velocity=v0)
+                          initial_displacement=z0, initial_velocity=v0, in_phase=True)
     z, zd = r.displacement, r.velocity
     energy = (0.5 * np.einsum("ti,ij,tj->t", zd, model.M, zd)
               + 0.5 * np.einsum("ti,ij,tj->t", z, model.K, z))
@@ -249,7 +256,7 @@ def test_undamped_resonance_grows_linearly(small_model):
     w, shape, force = resonant_mode(model)
     t = np.linspace(0.0, 3.0, 601)
     r = harmonic_response(model, t, amplitude=AMPLITUDE, frequency_hz=w / (2 * np.pi),
-                          damped=False)
+                          damped=False, in_phase=True)
     assert np.all(np.isfinite(r.displacement)) and np.all(np.isfinite(r.acceleration))
     # the resonant modal coordinate: F / (2 w^2) (sin w t - w t cos w t), F = a phi^T Ku 1
     p = r.displacement @ model.M @ shape
@@ -272,10 +279,10 @@ def test_near_resonance_is_continuous(small_model, detuning, tolerance):
     w, _, _ = resonant_mode(model)
     t = np.linspace(0.0, 3.0, 301)
     exact = harmonic_response(model, t, amplitude=AMPLITUDE, frequency_hz=w / (2 * np.pi),
-                              damped=False).displacement
+                              damped=False, in_phase=True).displacement
     near = harmonic_response(model, t, amplitude=AMPLITUDE,
                              frequency_hz=w * (1 + detuning) / (2 * np.pi),
-                             damped=False).displacement
+                             damped=False, in_phase=True).displacement
     assert relative(near, exact) <= tolerance + 1e-13
 
 
@@ -288,23 +295,35 @@ def test_complex_modes_of_an_undamped_coach_equal_real_modes(preset):
     model = build_model(undamped, n_elements=2)
     w, _, _ = resonant_mode(model)
     t = np.linspace(0.0, 4.0, 401)
-    for kind in ({"frequency_hz": w / (2 * np.pi)}, {"wavelength": 9.0, "speed": 31.0}):
+    for kind in ({"frequency_hz": w / (2 * np.pi), "in_phase": True}, {"wavelength": 9.0,
+                                                                       "speed": 31.0}):
         complex_modes = harmonic_response(model, t, amplitude=AMPLITUDE, damped=True, **kind)
         real_modes = harmonic_response(model, t, amplitude=AMPLITUDE, damped=False, **kind)
         assert relative(complex_modes.displacement, real_modes.displacement) < 1e-9
         assert relative(complex_modes.acceleration, real_modes.acceleration) < 1e-9
 
 
-def test_infinite_speed_limit_is_the_in_phase_input(small_model):
-    """A wave run over at a huge speed reaches all axles at once: the in-phase response."""
+def test_in_phase_is_one_spelling_for_frequency_or_wavelength(small_model):
+    """in_phase=True with a wavelength at a speed is the in-phase input at f = v / wavelength."""
     t = np.linspace(0.0, 2.0, 201)
     f = 1.7
-    in_phase = harmonic_response(small_model, t, amplitude=AMPLITUDE, frequency_hz=f)
-    speed = 1e7  # delays below 3e-6 s
-    fast = harmonic_response(small_model, t, amplitude=AMPLITUDE, speed=speed,
-                             wavelength=speed / f)
-    assert relative(fast.displacement, in_phase.displacement) < 1e-4
-    assert fast.frequency_hz == pytest.approx(f)
+    by_frequency = harmonic_response(small_model, t, amplitude=AMPLITUDE, frequency_hz=f,
+                                     in_phase=True)
+    by_wavelength = harmonic_response(small_model, t, amplitude=AMPLITUDE, speed=34.0,
+                                      wavelength=34.0 / f, in_phase=True)
+    assert relative(by_wavelength.displacement, by_frequency.displacement) < 1e-12
+    assert by_wavelength.in_phase and not np.any(by_wavelength.delays)
+    assert by_frequency.speed is None and by_frequency.wavelength is None
+    assert by_wavelength.wavelength == pytest.approx(20.0)
+
+
+def test_travelling_frequency_or_wavelength_is_one_input(small_model):
+    """A travelling wave given by its frequency at a speed is the one given by its wavelength."""
+    t = np.linspace(0.0, 2.0, 201)
+    a = harmonic_response(small_model, t, amplitude=AMPLITUDE, speed=30.0, frequency_hz=1.5)
+    b = harmonic_response(small_model, t, amplitude=AMPLITUDE, speed=30.0, wavelength=20.0)
+    assert relative(a.displacement, b.displacement) < 1e-12
+    assert a.wavelength == pytest.approx(20.0) and not a.in_phase
 
 
 # --------------------------------------------------------------------------------------------
@@ -364,39 +383,48 @@ def test_result_shapes_outputs_and_read_only(small_model):
     t = np.linspace(0.0, 1.0, 51)
     names = ["seat_acceleration", "body_displacement@12.5", "primary_deflection_1",
              "dof_velocity:bogie 1 bounce"]
-    r = harmonic_response(model, t, amplitude=AMPLITUDE, frequency_hz=2.0, outputs=names)
+    r = harmonic_response(model, t, amplitude=AMPLITUDE, frequency_hz=2.0, outputs=names,
+                          in_phase=True)
     assert isinstance(r, HarmonicResponse)
     n = model.n_dof
-    for array in (r.displacement, r.velocity, r.acceleration):
-        assert array.shape == (t.size, n)
+    for array in (r.displacement, r.velocity, r.acceleration, r.values):
         with pytest.raises(ValueError):
             array[0, 0] = 1.0
-    assert r.body_displacement.shape == (t.size, 3)  # default: leading end, centre, trailing end
-    assert np.allclose(r.positions, [0.0, 12.5, 25.0])
+    for array in (r.displacement, r.velocity, r.acceleration):
+        assert array.shape == (t.size, n)
     assert r.track_displacement.shape == (t.size, 4)
-    assert r.output_values.shape == (t.size, 4)
-    assert np.allclose(r.output("seat_acceleration"), r.seat_acceleration, rtol=0, atol=0)
-    assert np.allclose(r.output("body_displacement@12.5"), r.body_displacement[:, 1],
-                       rtol=1e-14, atol=1e-18)
+    assert r.values.shape == (t.size, 4) and r.names == tuple(names)
+    assert r.units == ("m/s^2", "m", "m", "m/s")
+    assert np.array_equal(r["seat_acceleration"], r.acceleration[:, model.seat_dof])
+    centre = model.body_displacement_matrix(12.5)[0]
+    assert np.allclose(r["body_displacement@12.5"], r.displacement @ centre, rtol=1e-14,
+                       atol=1e-18)
     # primary deflection of axle 1 by hand: bogie 1 bounce + pitch (x_1 - x_pivot 1) - u_1
     b, p = model.bogie_dofs[0]
     arm = model.axle_positions[0] - model.params.bogie_positions[0]
     by_hand = r.displacement[:, b] + arm * r.displacement[:, p] - r.track_displacement[:, 0]
-    assert np.allclose(r.output("primary_deflection_1"), by_hand, rtol=0, atol=1e-16)
-    assert np.array_equal(r.output("dof_velocity:bogie 1 bounce"), r.velocity[:, b])
+    assert np.allclose(r["primary_deflection_1"], by_hand, rtol=0, atol=1e-16)
+    assert np.array_equal(r["dof_velocity:bogie 1 bounce"], r.velocity[:, b])
     with pytest.raises(ParameterError):
-        r.output("seat_velocity")
+        r["seat_velocity"]
+
+
+def test_default_outputs_are_the_floor_over_the_pivots_the_centre_and_the_seat(small_model):
+    r = harmonic_response(small_model, [0.0, 0.1], amplitude=AMPLITUDE, frequency_hz=1.0,
+                          in_phase=True)
+    assert r.names == ("body_acceleration@3", "body_acceleration@12.5", "body_acceleration@22",
+                       "seat_acceleration")
 
 
 def test_model_without_seat_reports_no_seat():
     model = build_model(presets.modern_coach(), body="lumped", seat=False)
-    r = harmonic_response(model, [0.0, 0.1], amplitude=AMPLITUDE, frequency_hz=1.0)
-    assert r.seat_displacement is None and r.seat_acceleration is None
+    r = harmonic_response(model, [0.0, 0.1], amplitude=AMPLITUDE, frequency_hz=1.0, in_phase=True)
+    assert "seat_acceleration" not in r.names and len(r.names) == 3
 
 
 def test_precomputed_modes_give_the_same_result(small_model):
     t = np.linspace(0.0, 1.0, 101)
-    kind = {"frequency_hz": 2.0, "amplitude": AMPLITUDE}
+    kind = {"frequency_hz": 2.0, "in_phase": True, "amplitude": AMPLITUDE}
     a = harmonic_response(small_model, t, **kind)
     b = harmonic_response(small_model, t, modes=damped_modes(small_model), **kind)
     c = harmonic_response(small_model, t, damped=False, **kind)
@@ -427,18 +455,19 @@ BAD = [
     ({"frequency_hz": 0.0}, "frequency_hz"),
     ({"frequency_hz": -1.0}, "frequency_hz"),
     ({"frequency_hz": None}, "frequency_hz"),
-    ({"frequency_hz": 1.0, "speed": 10.0}, "frequency_hz"),
+    ({"frequency_hz": 1.0, "wavelength": 10.0, "speed": 10.0}, "frequency_hz"),
+    ({"frequency_hz": 1.0, "in_phase": False}, "speed"),
+    ({"frequency_hz": None, "wavelength": 10.0, "in_phase": False}, "speed"),
     ({"frequency_hz": None, "wavelength": 10.0}, "speed"),
-    ({"frequency_hz": None, "speed": 10.0}, "wavelength"),
+    ({"frequency_hz": None, "speed": 10.0, "in_phase": False}, "frequency_hz"),
     ({"frequency_hz": None, "speed": 0.0, "wavelength": 10.0}, "speed"),
     ({"frequency_hz": None, "speed": -5.0, "wavelength": 10.0}, "speed"),
+    ({"frequency_hz": None, "speed": 1e7, "wavelength": 10.0}, "speed"),
     ({"frequency_hz": None, "speed": 10.0, "wavelength": 0.0}, "wavelength"),
     ({"frequency_hz": None, "speed": 10.0, "wavelength": -2.0}, "wavelength"),
+    ({"in_phase": "yes"}, "in_phase"),
     ({"initial_displacement": np.zeros(3)}, "initial_displacement"),
     ({"initial_velocity": np.full(11, np.nan)}, "initial_velocity"),
-    ({"positions": [26.0]}, "positions"),
-    ({"positions": [-0.5, 3.0]}, "positions"),
-    ({"positions": []}, "positions"),
     ({"outputs": ["no_such_output"]}, "output"),
     ({"outputs": ["body_acceleration@30"]}, "output"),
     ({"damped": "yes"}, "damped"),
@@ -448,7 +477,8 @@ BAD = [
 @pytest.mark.parametrize(("change", "key"), BAD, ids=[f"{k}-{i}" for i, (_, k) in
                                                        enumerate(BAD)])
 def test_bad_arguments_name_the_argument(small_model, change, key):
-    arguments = {"time": [0.0, 0.5, 1.0], "amplitude": AMPLITUDE, "frequency_hz": 1.0}
+    arguments = {"time": [0.0, 0.5, 1.0], "amplitude": AMPLITUDE, "frequency_hz": 1.0,
+                 "in_phase": True}
     arguments.update(change)
     time = arguments.pop("time")
     with pytest.raises(ParameterError) as info:
@@ -459,4 +489,4 @@ def test_bad_arguments_name_the_argument(small_model, change, key):
 
 def test_bad_model():
     with pytest.raises(ParameterError, match="model"):
-        harmonic_response("coach", [0.0], amplitude=AMPLITUDE, frequency_hz=1.0)
+        harmonic_response("coach", [0.0], amplitude=AMPLITUDE, frequency_hz=1.0, in_phase=True)

@@ -347,10 +347,12 @@ def test_a_contact_damper_with_rigid_contact_is_refused(damping):
     assert "null" in exc.value.allowed and "leave contact_damping out" in exc.value.allowed
 
 
-def test_replace_to_rigid_contact_says_to_pass_contact_damping_none():
+def test_replace_to_rigid_contact_drops_the_damper_unless_one_is_given():
     coach = presets.modern_coach()
+    rigid = coach.replace(contact_stiffness=None)
+    assert rigid.rigid_contact and rigid.contact_damping is None
     with pytest.raises(ParameterError) as exc:
-        coach.replace(contact_stiffness=None)
+        coach.replace(contact_stiffness=None, contact_damping=5.0e4)
     assert_names(exc, "contact_damping", 5.0e4)
     assert "contact_damping=None together with contact_stiffness=None" in str(exc.value)
     assert coach.replace(**RIGID).rigid_contact

@@ -42,7 +42,7 @@ N_ELEMENTS = 7
 # preset, beam_model and beam_modes come from conftest.py; the lumped model here has no seat.
 @pytest.fixture(scope="module")
 def lumped_no_seat(preset):
-    return build_model(preset, "lumped", seat=False)
+    return build_model(preset, body="lumped", seat=False)
 
 
 @pytest.fixture(scope="module")

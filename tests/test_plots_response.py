@@ -108,7 +108,7 @@ def _rms_from_legend(name):
 @pytest.mark.parametrize("speed", [SPEED, None])
 def test_frf_magnitude_and_phase_equal_a_direct_solve(model, speed):
     f = np.array([0.7, 4.5, 12.0])
-    fr = frequency_response(model, f, OUTPUTS, speed=speed)
+    fr = frequency_response(model, f, outputs=OUTPUTS, speed=speed, in_phase=speed is None)
     expected = _direct_outputs(model, f, speed)
     magnitude = frequency_response_plot(fr)
     phase = frequency_response_plot(fr, quantity="phase")
@@ -120,7 +120,7 @@ def test_frf_magnitude_and_phase_equal_a_direct_solve(model, speed):
 
 
 def test_frf_plot_holds_exactly_the_analysis_values(model):
-    fr = frequency_response(model, np.linspace(0.1, 30.0, 300), OUTPUTS, speed=SPEED)
+    fr = frequency_response(model, np.linspace(0.1, 30.0, 300), outputs=OUTPUTS, speed=SPEED)
     figure = frequency_response_plot(fr)
     for k, trace in enumerate(figure.data):
         np.testing.assert_array_equal(trace.y, np.abs(fr.values[:, k]))
@@ -128,7 +128,7 @@ def test_frf_plot_holds_exactly_the_analysis_values(model):
 
 
 def test_frf_titles_carry_units_one_panel_per_unit(model):
-    fr = frequency_response(model, [1.0, 2.0], OUTPUTS, speed=SPEED)
+    fr = frequency_response(model, [1.0, 2.0], outputs=OUTPUTS, speed=SPEED)
     figure = frequency_response_plot(fr)
     titles = _y_titles(figure)
     assert titles == ["|H| [(m/s^2)/m]", "|H| [m/m]"]
@@ -140,13 +140,14 @@ def test_frf_titles_carry_units_one_panel_per_unit(model):
     phase = frequency_response_plot(fr, quantity="phase")
     assert phase.layout.yaxis.title.text == "phase of H [rad]"
     assert phase.layout.yaxis.type == "linear"
-    in_phase = frequency_response(model, [1.0, 2.0], OUTPUTS)
+    in_phase = frequency_response(model, [1.0, 2.0], outputs=OUTPUTS, in_phase=True)
     assert "all axles in phase" in frequency_response_plot(in_phase).layout.title.text
 
 
 def test_frf_subset_of_names_in_given_order(model):
-    fr = frequency_response(model, [1.0, 2.0], OUTPUTS, speed=SPEED)
-    figure = frequency_response_plot(fr, names=["seat_acceleration", "body_acceleration@0.0"])
+    fr = frequency_response(model, [1.0, 2.0], outputs=OUTPUTS, speed=SPEED)
+    figure = frequency_response_plot(fr, outputs=["seat_acceleration",
+                                                  "body_acceleration@0.0"])
     assert [trace.name.split(" ")[0] for trace in figure.data] == [
         "seat_acceleration", "body_acceleration@0.0"]
     np.testing.assert_array_equal(figure.data[0].y, fr.magnitude[:, 3])
@@ -157,7 +158,7 @@ def test_frf_subset_of_names_in_given_order(model):
 
 def test_psd_values_equal_transfer_squared_times_track_spectrum(model):
     f = np.geomspace(0.3, 20.0, 101)
-    rr = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED, frequencies_hz=f)
+    rr = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED, frequencies_hz=f)
     figure = psd_plot(rr)
     picks = [5, 50, 90]
     H = _direct_outputs(model, f[picks], SPEED)
@@ -174,7 +175,7 @@ def test_psd_values_equal_transfer_squared_times_track_spectrum(model):
 
 
 def test_legend_rms_is_the_area_under_the_plotted_psd(model):
-    rr = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED)
+    rr = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED)
     for per in ("hz", "rad/s"):
         figure = psd_plot(rr, per=per)
         for k, trace in enumerate(figure.data):
@@ -186,7 +187,7 @@ def test_legend_rms_is_the_area_under_the_plotted_psd(model):
 
 
 def test_psd_titles_say_one_sided_with_units(model):
-    rr = random_response(model, GermanSpectrum("low"), OUTPUTS, speed=SPEED)
+    rr = random_response(model, GermanSpectrum("low"), outputs=OUTPUTS, speed=SPEED)
     titles = _y_titles(psd_plot(rr))
     assert titles == ["one-sided PSD [(m/s^2)^2/Hz]", "one-sided PSD [m^2/Hz]"]
     assert _y_titles(psd_plot(rr, per="rad/s")) == ["one-sided PSD [(m/s^2)^2/(rad/s)]",
@@ -198,8 +199,8 @@ def test_psd_titles_say_one_sided_with_units(model):
 
 
 def test_psd_comparison_of_two_methods(model):
-    exact = random_response(model, FRASpectrum(4), OUTPUTS[:2], speed=SPEED)
-    modal = random_response(model, FRASpectrum(4), OUTPUTS[:2], speed=SPEED, method="modal")
+    exact = random_response(model, FRASpectrum(4), outputs=OUTPUTS[:2], speed=SPEED)
+    modal = random_response(model, FRASpectrum(4), outputs=OUTPUTS[:2], speed=SPEED, method="modal")
     figure = psd_plot({"exact": exact, "modal": modal})
     assert len(figure.data) == 4
     assert [trace.line.dash for trace in figure.data] == ["solid", "solid", "dash", "dash"]
@@ -210,7 +211,8 @@ def test_psd_comparison_of_two_methods(model):
 def test_white_noise_rms_scales_as_inverse_root_speed(model):
     names = ["body_displacement@12.5", "seat_displacement"]
     speeds = [10.0, 20.0, 40.0, 80.0]
-    responses = [random_response(model, WhiteNoiseSpectrum(1e-7), names, speed=v, in_phase=True)
+    responses = [random_response(model, WhiteNoiseSpectrum(1e-7), outputs=names, speed=v,
+                                 in_phase=True)
                  for v in speeds]
     figure = rms_vs_speed_plot(responses)
     assert len(figure.data) == 2
@@ -227,7 +229,7 @@ def test_white_noise_rms_scales_as_inverse_root_speed(model):
 def test_rms_plot_draws_the_given_values_sorted_by_speed():
     speeds = [30.0, 10.0, 20.0]
     values = [[3.0, 0.3], [1.0, 0.1], [2.0, 0.2]]
-    figure = rms_plot(speeds, values, names=["a", "b"], units=["m/s^2", "m"])
+    figure = rms_plot(speeds, values, outputs=["a", "b"], units=["m/s^2", "m"])
     assert len(figure.data) == 2
     np.testing.assert_array_equal(figure.data[0].x, [10.0, 20.0, 30.0])
     np.testing.assert_array_equal(figure.data[0].y, [1.0, 2.0, 3.0])
@@ -237,8 +239,8 @@ def test_rms_plot_draws_the_given_values_sorted_by_speed():
 
 
 def test_rms_table(model):
-    exact = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED)
-    modal = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED, method="modal")
+    exact = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED)
+    modal = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED, method="modal")
     rows = rms_table({"exact": exact, "modal": modal})
     assert [row["case"] for row in rows] == ["exact", "modal"]
     for row, response in zip(rows, (exact, modal), strict=True):
@@ -246,7 +248,7 @@ def test_rms_table(model):
         np.testing.assert_array_equal([row[name] for name in OUTPUTS], response.rms)
     text = rms_table_text(exact)
     assert "seat_acceleration [m/s^2]" in text and "secondary_deflection_1 [m]" in text
-    assert f"{exact.rms_of('seat_acceleration'):.4g}" in text
+    assert f"{exact['seat_acceleration']:.4g}" in text
     assert len(text.splitlines()) == 2
     page = rms_table_html({"a<b": exact})
     assert page.startswith("<table>") and "a&lt;b" in page
@@ -258,29 +260,46 @@ def test_rms_table(model):
 def harmonic(model):
     t = np.linspace(0.0, 10.0, 2001)
     return harmonic_response(model, t, amplitude=0.02, frequency_hz=1.0,
-                             outputs=["seat_acceleration", "secondary_deflection_1"])
+                             outputs=["seat_acceleration", "secondary_deflection_1"], in_phase=True)
 
 
-def test_time_history_default_traces_are_the_stored_arrays(harmonic):
+def test_time_history_default_traces_are_the_stored_arrays(model, harmonic):
     figure = time_history_plot(harmonic)
-    assert len(figure.data) == harmonic.positions.size + 1
-    for j, trace in enumerate(figure.data[:-1]):
+    assert len(figure.data) == len(harmonic.names)
+    for trace, name in zip(figure.data, harmonic.names, strict=True):
         np.testing.assert_array_equal(trace.x, harmonic.time)
-        np.testing.assert_array_equal(trace.y, harmonic.body_acceleration[:, j])
-        assert f"x = {harmonic.positions[j]:g} m" in trace.name
-    np.testing.assert_array_equal(figure.data[-1].y, harmonic.seat_acceleration)
-    assert _y_titles(figure) == ["acceleration [m/s^2]"]
-    assert figure.layout.xaxis.title.text == "time [s]"
+        np.testing.assert_array_equal(trace.y, harmonic[name])
+        assert trace.name.startswith(name)
+    # the seat's trace is the seat DOF's acceleration, independently of the output machinery
+    np.testing.assert_array_equal(figure.data[0].y, harmonic.acceleration[:, model.seat_dof])
+    assert figure.layout.xaxis2.title.text == "time [s]"  # on the lower of the two panels
     assert "a = 0.02 m, f = 1 Hz, all axles in phase" in figure.layout.title.text
-    displacement = time_history_plot(harmonic, quantity="displacement", show_track=True)
-    assert len(displacement.data) == harmonic.positions.size + 1 + 4
-    np.testing.assert_array_equal(displacement.data[-1].y, harmonic.track_displacement[:, 3])
-    assert _y_titles(displacement) == ["displacement [m]"]
+    with_track = time_history_plot(harmonic, show_track=True)
+    assert len(with_track.data) == len(harmonic.names) + 4
+    np.testing.assert_array_equal(with_track.data[-1].y, harmonic.track_displacement[:, 3])
+
+
+def test_result_plot_draws_the_result_values(model, harmonic):
+    """result.plot() goes through coach_model.plots lazily and draws exactly result.values."""
+    fr = frequency_response(model, [1.0, 2.0, 3.0], outputs=OUTPUTS, speed=SPEED)
+    rr = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED)
+    for result, y_of in ((fr, np.abs), (harmonic, np.asarray)):
+        figure = result.plot()
+        assert len(figure.data) == len(result.names)
+        for k, trace in enumerate(figure.data):
+            np.testing.assert_array_equal(trace.y, y_of(result.values[:, k]))
+    figure = rr.plot()
+    for k, trace in enumerate(figure.data):
+        np.testing.assert_array_equal(trace.y, rr.psd_per_hz[:, k])
+        assert _rms_from_legend(trace.name) == pytest.approx(rr.values[k], rel=1e-3)
+    subset = harmonic.plot(outputs=["secondary_deflection_1"])
+    assert len(subset.data) == 1
 
 
 def test_time_history_late_amplitude_is_the_steady_state(model, harmonic):
-    figure = time_history_plot(harmonic, names=["seat_acceleration", "secondary_deflection_1"])
-    assert _y_titles(figure) == ["output [m/s^2]", "output [m]"]
+    figure = time_history_plot(harmonic, outputs=["seat_acceleration",
+                                                  "secondary_deflection_1"])
+    assert _y_titles(figure) == ["acceleration [m/s^2]", "displacement [m]"]
     late = np.asarray(figure.data[0].x) >= 9.0  # the last period of 1 Hz
     H = _direct_outputs(model, [1.0], None)[0]
     np.testing.assert_allclose(np.abs(np.asarray(figure.data[0].y)[late]).max(),
@@ -292,10 +311,12 @@ def test_time_history_late_amplitude_is_the_steady_state(model, harmonic):
 def test_time_history_of_a_plain_time_response(model):
     t = np.linspace(0.0, 1.0, 101)
     u = np.repeat(np.minimum(t, 0.1)[:, None] * 0.01, 4, axis=1)
-    response = time_response(model, t, u, positions=[5.0])
+    response = time_response(model, t, u, outputs=["body_acceleration@5"])
     figure = time_history_plot(response)
-    assert len(figure.data) == 2
-    np.testing.assert_array_equal(figure.data[0].y, response.body_acceleration[:, 0])
+    assert len(figure.data) == 1
+    B = model.body_displacement_matrix([5.0])[0]
+    np.testing.assert_allclose(figure.data[0].y, response.acceleration @ B, rtol=1e-14,
+                               atol=1e-15)
     assert figure.layout.title.text == "Time response to the track profile"
 
 
@@ -330,34 +351,34 @@ def test_track_spectrum_default_range_covers_the_validity():
 
 @pytest.fixture(scope="module")
 def analyses(model, harmonic):
-    fr = frequency_response(model, [1.0, 2.0], OUTPUTS, speed=SPEED)
-    rr = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED)
+    fr = frequency_response(model, [1.0, 2.0], outputs=OUTPUTS, speed=SPEED)
+    rr = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED)
     return fr, rr, harmonic
 
 
 @pytest.mark.parametrize("call, key", [
     (lambda fr, rr, h: frequency_response_plot(rr), "fr"),
     (lambda fr, rr, h: frequency_response_plot(fr, quantity="real"), "quantity"),
-    (lambda fr, rr, h: frequency_response_plot(fr, names=["nope"]), "names"),
-    (lambda fr, rr, h: frequency_response_plot(fr, names=[]), "names"),
+    (lambda fr, rr, h: frequency_response_plot(fr, outputs=["nope"]), "outputs"),
+    (lambda fr, rr, h: frequency_response_plot(fr, outputs=[]), "outputs"),
     (lambda fr, rr, h: frequency_response_plot(fr, log_x="yes"), "log_x"),
     (lambda fr, rr, h: psd_plot(fr), "responses"),
     (lambda fr, rr, h: psd_plot(rr, per="cycles"), "per"),
     (lambda fr, rr, h: psd_plot({}), "responses"),
-    (lambda fr, rr, h: psd_plot(rr, names="seat_velocity"), "names"),
+    (lambda fr, rr, h: psd_plot(rr, outputs="seat_velocity"), "outputs"),
     (lambda fr, rr, h: rms_vs_speed_plot(rr), "responses"),
     (lambda fr, rr, h: rms_vs_speed_plot([rr, rr]), "speeds"),
-    (lambda fr, rr, h: rms_plot([10.0, -5.0], [[1.0], [2.0]], names=["a"], units=["m"]),
+    (lambda fr, rr, h: rms_plot([10.0, -5.0], [[1.0], [2.0]], outputs=["a"], units=["m"]),
      "speeds"),
-    (lambda fr, rr, h: rms_plot([10.0, 20.0], [[1.0], [np.nan]], names=["a"], units=["m"]),
+    (lambda fr, rr, h: rms_plot([10.0, 20.0], [[1.0], [np.nan]], outputs=["a"], units=["m"]),
      "rms_values"),
-    (lambda fr, rr, h: rms_plot([10.0, 20.0], [[1.0, 2.0]], names=["a"], units=["m"]),
+    (lambda fr, rr, h: rms_plot([10.0, 20.0], [[1.0, 2.0]], outputs=["a"], units=["m"]),
      "rms_values"),
-    (lambda fr, rr, h: rms_plot([10.0], [[1.0, 2.0]], names=["a"], units=["m", "m"]), "names"),
+    (lambda fr, rr, h: rms_plot([10.0], [[1.0, 2.0]], outputs=["a"], units=["m", "m"]),
+     "outputs"),
     (lambda fr, rr, h: rms_table(fr), "responses"),
     (lambda fr, rr, h: time_history_plot(rr), "response"),
-    (lambda fr, rr, h: time_history_plot(h, quantity="velocity"), "quantity"),
-    (lambda fr, rr, h: time_history_plot(h, names=["body_acceleration@3.0"]), "names"),
+    (lambda fr, rr, h: time_history_plot(h, outputs=["body_acceleration@3.0"]), "outputs"),
     (lambda fr, rr, h: track_spectrum_plot("FRA4"), "spectra"),
     (lambda fr, rr, h: track_spectrum_plot(FRASpectrum(4), wavelength_range=(5.0, 1.0)),
      "wavelength_range"),
@@ -385,8 +406,8 @@ def test_no_plot_calls_show(analyses, monkeypatch):
 
 def test_refresh_figure_widget_shows_the_new_figure(model):
     pytest.importorskip("anywidget")
-    first = random_response(model, FRASpectrum(4), OUTPUTS, speed=SPEED)
-    second = random_response(model, FRASpectrum(2), OUTPUTS[:2], speed=2 * SPEED)
+    first = random_response(model, FRASpectrum(4), outputs=OUTPUTS, speed=SPEED)
+    second = random_response(model, FRASpectrum(2), outputs=OUTPUTS[:2], speed=2 * SPEED)
     widget = go.FigureWidget(psd_plot(first))
     fresh = psd_plot(second)
     assert refresh_figure(widget, fresh) is widget

@@ -84,7 +84,7 @@ def test_white_force_equals_lyapunov(body, rigid, preset):
     params = preset.replace(contact_stiffness=None) if rigid else preset
     model = build_model(params, body=body)
     level = 2.5e4  # one-sided [N^2/(rad/s)] per axle
-    r = random_response(model, WhiteNoiseSpectrum(level, kind="force"), FINITE_UNDER_FORCE,
+    r = random_response(model, WhiteNoiseSpectrum(level, kind="force"), outputs=FINITE_UNDER_FORCE,
                         speed=30.0)
     A, Minv = _first_order(model)
     n = model.n_dof
@@ -104,7 +104,7 @@ def test_white_displacement_in_phase_equals_lyapunov(beam_model):
     names = ["body_displacement@12.5", "body_velocity@3", "body_acceleration@12.5",
              "seat_acceleration", "secondary_deflection_2", "dof:bogie 2 bounce"]
     level, speed = 3e-7, 40.0  # spatial one-sided [m^2/(rad/m)]; temporal level / v
-    r = random_response(model, WhiteNoiseSpectrum(level), names, speed=speed, in_phase=True)
+    r = random_response(model, WhiteNoiseSpectrum(level), outputs=names, speed=speed, in_phase=True)
     A, Minv = _first_order(model)
     n = model.n_dof
     ones = np.ones(4)
@@ -134,7 +134,8 @@ def test_single_dof_white_force_closed_form(lumped_model):
     model = _single_dof(lumped_model, m=m, c=c, k=k)
     level = 7.0  # one-sided per axle; four independent forces on the mass
     r = random_response(model, WhiteNoiseSpectrum(level, kind="force"),
-                        ["dof:mass", "dof_velocity:mass", "dof_acceleration:mass"], speed=10.0)
+                        outputs=["dof:mass", "dof_velocity:mass",
+                                 "dof_acceleration:mass"], speed=10.0)
     S0 = 4 * level / 2  # two-sided density of the total force
     np.testing.assert_allclose(r.mean_square[:2], [np.pi * S0 / (k * c), np.pi * S0 / (m * c)],
                                rtol=1e-10)
@@ -148,7 +149,7 @@ def test_single_dof_two_delayed_inputs(lumped_model):
     level, speed = 2e-6, 3.0
     tau = (model.axle_positions[1] - model.axle_positions[0]) / speed
     names = ["dof:mass"]
-    r = random_response(model, WhiteNoiseSpectrum(level), names, speed=speed)
+    r = random_response(model, WhiteNoiseSpectrum(level), outputs=names, speed=speed)
     S1 = level / speed
     wn = np.sqrt(k / m)
     zeta = c / (2 * np.sqrt(k * m))
@@ -156,11 +157,11 @@ def test_single_dof_two_delayed_inputs(lumped_model):
     rho = np.exp(-zeta * wn * tau) * (np.cos(wd * tau) + zeta / np.sqrt(1 - zeta**2)
                                       * np.sin(wd * tau))
     np.testing.assert_allclose(r.mean_square[0], S1 * k * np.pi / c * (1 + rho), rtol=1e-10)
-    in_phase = random_response(model, WhiteNoiseSpectrum(level), names, speed=speed,
+    in_phase = random_response(model, WhiteNoiseSpectrum(level), outputs=names, speed=speed,
                                in_phase=True)
     np.testing.assert_allclose(in_phase.mean_square[0], S1 * k * np.pi / c * 2, rtol=1e-10)
     # both methods agree for a single DOF
-    modal = random_response(model, WhiteNoiseSpectrum(level), names, speed=speed,
+    modal = random_response(model, WhiteNoiseSpectrum(level), outputs=names, speed=speed,
                             method="modal")
     np.testing.assert_allclose(modal.mean_square, r.mean_square, rtol=1e-10)
 
@@ -176,8 +177,8 @@ NAMES = ["body_acceleration@0", "body_acceleration@12.5", "seat_acceleration",
                          ids=["white", "fra4", "force"])
 def test_modal_equals_exact_for_proportional_damping(spectrum, beam_model):
     model = dataclasses.replace(beam_model, C=0.4 * beam_model.M + 2.5e-3 * beam_model.K)
-    exact = random_response(model, spectrum, NAMES, speed=35.0)
-    modal = random_response(model, spectrum, NAMES, speed=35.0, method="modal")
+    exact = random_response(model, spectrum, outputs=NAMES, speed=35.0)
+    modal = random_response(model, spectrum, outputs=NAMES, speed=35.0, method="modal")
     assert modal.modal_coupling < 1e-9 and exact.modal_coupling is None
     np.testing.assert_allclose(modal.mean_square, exact.mean_square, rtol=1e-8)
     if exact.frequencies_hz.size == modal.frequencies_hz.size:
@@ -192,8 +193,8 @@ def test_modal_differs_for_the_preset_and_matches_its_modal_system(beam_model):
     model = beam_model
     spectrum = WhiteNoiseSpectrum(1e4, kind="force")
     names = [n for n in FINITE_UNDER_FORCE if "acceleration" not in n]
-    exact = random_response(model, spectrum, names, speed=30.0)
-    modal = random_response(model, spectrum, names, speed=30.0, method="modal")
+    exact = random_response(model, spectrum, outputs=names, speed=30.0)
+    modal = random_response(model, spectrum, outputs=names, speed=30.0, method="modal")
     assert modal.modal_coupling > 0.1
     assert np.max(np.abs(modal.mean_square / exact.mean_square - 1)) > 1e-3
     modes = undamped_modes(model)
@@ -208,7 +209,7 @@ def test_modal_differs_for_the_preset_and_matches_its_modal_system(beam_model):
     np.testing.assert_allclose(modal.mean_square, np.einsum("oi,ij,oj->o", rows, P, rows),
                                rtol=1e-6)
     # and a precomputed set of undamped modes gives the same
-    again = random_response(model, spectrum, names, speed=30.0, method="modal", modes=modes)
+    again = random_response(model, spectrum, outputs=names, speed=30.0, method="modal", modes=modes)
     np.testing.assert_allclose(again.mean_square, modal.mean_square, rtol=1e-12)
 
 
@@ -218,7 +219,7 @@ def test_coloured_mean_square_equals_adaptive_quadrature(lumped_model):
     model = lumped_model
     spectrum, speed = GermanSpectrum("high"), 45.0
     names = ["body_acceleration@0", "seat_acceleration"]
-    r = random_response(model, spectrum, names, speed=speed)
+    r = random_response(model, spectrum, outputs=names, speed=speed)
     assert r.band_hz == (0.1, 100.0)
     outs = output_set(model, names)
     x = np.asarray(model.axle_positions)
@@ -243,7 +244,7 @@ def test_coloured_mean_square_equals_adaptive_quadrature(lumped_model):
 
 def test_spectra_conventions(beam_model):
     spectrum, speed = FRASpectrum(3), 25.0
-    r = random_response(beam_model, spectrum, ["seat_acceleration"], speed=speed)
+    r = random_response(beam_model, spectrum, outputs=["seat_acceleration"], speed=speed)
     # the band: the FRA's stated wavelengths 1.524 to 304.8 m at 25 m/s, within 0.1-100 Hz
     assert r.band_hz[0] == pytest.approx(0.1)
     assert r.band_hz[1] == pytest.approx(speed / 1.524, rel=1e-8)
@@ -254,18 +255,18 @@ def test_spectra_conventions(beam_model):
     assert r.units == ("m/s^2",) and r.method == "exact" and not r.in_phase
     # an explicit grid: the quadrature runs on it
     f = np.linspace(0.5, 10.0, 2001)
-    explicit = random_response(beam_model, spectrum, ["seat_acceleration"], speed=speed,
+    explicit = random_response(beam_model, spectrum, outputs=["seat_acceleration"], speed=speed,
                                frequencies_hz=f)
     np.testing.assert_array_equal(explicit.frequencies_hz, f)
     assert explicit.band_hz == (0.5, 10.0)
-    narrow = random_response(beam_model, spectrum, ["seat_acceleration"], speed=speed,
+    narrow = random_response(beam_model, spectrum, outputs=["seat_acceleration"], speed=speed,
                              frequency_range_hz=(0.5, 10.0))
     assert explicit.mean_square[0] == pytest.approx(narrow.mean_square[0], rel=1e-4)
 
 
 def test_infinite_under_white_noise(beam_model):
     r = random_response(beam_model, WhiteNoiseSpectrum(1e-7),
-                        ["contact_deflection_1", "dof_velocity:axle 2 bounce",
+                        outputs=["contact_deflection_1", "dof_velocity:axle 2 bounce",
                          "body_acceleration@5"], speed=30.0)
     assert r.mean_square[0] == np.inf and r.mean_square[1] == np.inf
     assert np.isfinite(r.mean_square[2])
@@ -282,7 +283,8 @@ def test_rms_of_a_long_simulation(beam_model):
     names = ["body_acceleration@12.5", "body_acceleration@0", "seat_acceleration",
              "secondary_deflection_1", "body_displacement@12.5"]
     f_low, f_high = 0.1, 15.0
-    r = random_response(model, spectrum, names, speed=speed, frequency_range_hz=(f_low, f_high))
+    r = random_response(model, spectrum, outputs=names, speed=speed, frequency_range_hz=(f_low,
+                                                                                         f_high))
 
     period, dt = 100.0, 0.004
     count = round(period / dt)
@@ -321,10 +323,10 @@ def test_rms_of_a_long_simulation(beam_model):
 
 def test_errors(lumped_model, beam_model, undamped_preset):
     spectrum = FRASpectrum(4)
-    args = (lumped_model, spectrum, ["seat_acceleration"])
-    for bad in (0.0, -3.0, np.nan, None, "fast"):
+    args = (lumped_model, spectrum)
+    for bad in (0.0, -3.0, np.nan, None, "fast", 1e-4, 1e6):
         with pytest.raises(ParameterError) as info:
-            random_response(*args, speed=bad)
+            random_response(*args, outputs=["seat_acceleration"], speed=bad)
         assert info.value.key == "speed"
     cases = [
         (dict(method="spectral"), "method"),
@@ -339,15 +341,15 @@ def test_errors(lumped_model, beam_model, undamped_preset):
     ]
     for kwargs, key in cases:
         with pytest.raises(ParameterError) as info:
-            random_response(*args, speed=10.0, **kwargs)
+            random_response(*args, outputs=["seat_acceleration"], speed=10.0, **kwargs)
         assert info.value.key == key, kwargs
     with pytest.raises(ParameterError) as info:
-        random_response(lumped_model, "FRA 4", ["seat_acceleration"], speed=10.0)
+        random_response(lumped_model, "FRA 4", outputs=["seat_acceleration"], speed=10.0)
     assert info.value.key == "spectrum"
     with pytest.raises(ParameterError) as info:
-        random_response(lumped_model, spectrum, ["seat_jerk"], speed=10.0)
+        random_response(lumped_model, spectrum, outputs=["seat_jerk"], speed=10.0)
     assert info.value.key == "output"
     undamped = build_model(undamped_preset, body="lumped")
     with pytest.raises(ParameterError) as info:
-        random_response(undamped, spectrum, ["seat_acceleration"], speed=10.0)
+        random_response(undamped, spectrum, outputs=["seat_acceleration"], speed=10.0)
     assert info.value.key == "model"

@@ -94,29 +94,31 @@ def test_exact_for_first_order_hold_on_both(small_model):
     t = np.linspace(0.5, 1.7, 61)  # also: a grid that does not start at zero
     u = random_profile(rng, t.size)
     ud = 0.05 * rng.standard_normal((t.size, 4))  # deliberately not u's derivative
-    r = time_response(model, t, u, ud)
+    r = time_response(model, t, u, track_velocity=ud)
     z, zd = integrate_piecewise_linear(model, t, u, ud=ud)
     assert relative(r.displacement, z) < 1e-6
     assert relative(r.velocity, zd) < 1e-6
     assert np.array_equal(r.track_velocity, ud)
 
 
-@pytest.mark.parametrize("kind", [{"frequency_hz": 2.3}, {"wavelength": 14.0, "speed": 33.0}],
+@pytest.mark.parametrize("kind", [{"frequency_hz": 2.3, "in_phase": True}, {"wavelength": 14.0,
+                                                                            "speed": 33.0}],
                          ids=["in-phase", "travelling"])
 def test_sampled_sinusoid_converges_to_closed_form(kind):
     """FOH on a sampled sinusoid: error falls as h^2 towards the closed-form response."""
     model = build_model(presets.modern_coach())  # 25 DOF, elastic contact
     modes = damped_modes(model)
     errors = []
+    body = ["body_displacement@0", "body_displacement@12.5", "body_displacement@25"]
     for n_time in (1001, 2001, 4001):
         t = np.linspace(0.0, 2.0, n_time)
-        closed = harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, **kind)
-        sampled = time_response(model, t, closed.track_displacement, modes=modes)
-        both = time_response(model, t, closed.track_displacement, closed.track_velocity,
-                             modes=modes)
-        body = np.asarray(closed.body_displacement)
-        errors.append([relative(sampled.body_displacement, body),
-                       relative(both.body_displacement, body)])
+        closed = harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, outputs=body,
+                                   **kind)
+        sampled = time_response(model, t, closed.track_displacement, modes=modes, outputs=body)
+        both = time_response(model, t, closed.track_displacement,
+                             track_velocity=closed.track_velocity, modes=modes, outputs=body)
+        errors.append([relative(sampled.values, closed.values),
+                       relative(both.values, closed.values)])
     errors = np.array(errors)
     assert np.all(errors[0] < 2e-4)  # 1 kHz sampling of a 2.3 Hz input
     ratios = errors[:-1] / errors[1:]
@@ -134,7 +136,7 @@ def test_free_response_equals_closed_form(small_model):
     r = time_response(model, t, np.zeros((t.size, 4)), initial_displacement=z0,
                       initial_velocity=v0)
     closed = harmonic_response(model, t, amplitude=0.0, frequency_hz=1.0,
-                               initial_displacement=z0, initial_velocity=v0)
+                               initial_displacement=z0, initial_velocity=v0, in_phase=True)
     assert relative(r.displacement, closed.displacement) < 1e-10
     assert relative(r.velocity, closed.velocity) < 1e-10
     assert relative(r.acceleration, closed.acceleration) < 1e-10
@@ -165,15 +167,16 @@ def test_result_and_outputs(small_model):
     model = small_model
     t = np.linspace(0.0, 0.5, 51)
     u = random_profile(np.random.default_rng(1), t.size)
-    r = time_response(model, t, u, positions=[3.0, 22.0],
-                      outputs=["seat_acceleration", "secondary_deflection_2"])
+    r = time_response(model, t, u, outputs=["seat_acceleration", "secondary_deflection_2",
+                                            "body_acceleration@3", "body_acceleration@22"])
     assert isinstance(r, TimeResponse)
-    assert r.body_displacement.shape == (t.size, 2)
-    assert np.array_equal(r.output("seat_acceleration"), r.seat_acceleration)
-    by_hand = (r.body_displacement[:, 1] - r.displacement[:, model.bogie_dofs[1, 0]])
-    assert np.allclose(r.output("secondary_deflection_2"), by_hand, rtol=0, atol=1e-16)
+    assert r.values.shape == (t.size, 4)
+    assert np.array_equal(r["seat_acceleration"], r.acceleration[:, model.seat_dof])
     B = model.body_displacement_matrix([3.0, 22.0])
-    assert np.allclose(r.body_acceleration, r.acceleration @ B.T, rtol=1e-13, atol=1e-15)
+    by_hand = (r.displacement @ B[1] - r.displacement[:, model.bogie_dofs[1, 0]])
+    assert np.allclose(r["secondary_deflection_2"], by_hand, rtol=0, atol=1e-16)
+    assert np.allclose(r.values[:, 2:], r.acceleration @ B.T, rtol=1e-13, atol=1e-15)
+    assert r.sampling_rate_hz == pytest.approx(100.0)
     with pytest.raises(ValueError):
         r.displacement[0, 0] = 1.0
 
@@ -187,7 +190,7 @@ BAD = [
     ({"track_displacement": np.full((3, 4), np.nan)}, "track_displacement"),
     ({"track_velocity": np.zeros((4, 4))}, "track_velocity"),
     ({"initial_velocity": np.zeros(12)}, "initial_velocity"),
-    ({"positions": 25.5}, "positions"),
+    ({"outputs": ["seat_acceleration", "seat_acceleration"]}, "outputs"),
     ({"outputs": "contact_deflection_1"}, "output"),  # rigid contact: no such deflection
     ({"modes": "modes"}, "modes"),
 ]

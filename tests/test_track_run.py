@@ -37,11 +37,12 @@ def test_rms_of_a_long_run_equals_the_spectral_rms(model, spectrum):
     period = realisation.length / SPEED
     dt = 0.004
     time = np.arange(0.0, SETTLE + period + dt / 2, dt)
-    run = track_run_response(model, realisation, speed=SPEED, time=time, outputs=NAMES)
+    run = track_run_response(model, realisation, time, speed=SPEED, outputs=NAMES)
     window = (time >= SETTLE - 1e-9) & (time < SETTLE + period - dt / 2)
-    rms_time = np.sqrt(np.mean(run.output_values[window] ** 2, axis=0))
+    rms_time = np.sqrt(np.mean(run.values[window] ** 2, axis=0))
 
-    spectral = cm.random_response(model, spectrum, NAMES, speed=SPEED, wavelength_range=BAND,
+    spectral = cm.random_response(model, spectrum, outputs=NAMES, speed=SPEED,
+                                  wavelength_range=BAND,
                                   frequency_range_hz=(0.01, 1000.0))
     np.testing.assert_allclose(spectral.band_hz, (SPEED / BAND[1], SPEED / BAND[0]), rtol=1e-6)
     np.testing.assert_allclose(rms_time, spectral.rms, rtol=1e-2)
@@ -51,7 +52,7 @@ def test_the_run_starts_from_rest_and_follows_the_leading_axle(model):
     realisation = profile_realisation(GermanSpectrum("low"), length=500.0, spacing=0.25, rng=3,
                                       wavelength_min=2.0, wavelength_max=100.0)
     time = np.arange(0.0, 2.0, 0.005)
-    run = track_run_response(model, realisation, speed=25.0, time=time, start=30.0)
+    run = track_run_response(model, realisation, time, speed=25.0, start=30.0)
     assert np.all(run.displacement[0] == 0.0)
     expected = realisation.elevation(30.0 + 25.0 * time)
     np.testing.assert_allclose(run.track_displacement[:, 0], expected, rtol=0, atol=1e-15)
@@ -61,4 +62,14 @@ def test_bad_speed_is_refused(model):
     realisation = profile_realisation(GermanSpectrum("low"), length=500.0, spacing=0.25, rng=3,
                                       wavelength_min=2.0, wavelength_max=100.0)
     with pytest.raises(ParameterError, match="speed"):
-        track_run_response(model, realisation, speed=-1.0, time=np.arange(0.0, 1.0, 0.01))
+        track_run_response(model, realisation, np.arange(0.0, 1.0, 0.01), speed=-1.0)
+
+
+def test_in_phase_run_puts_the_leading_axle_profile_under_every_axle(model):
+    realisation = profile_realisation(GermanSpectrum("low"), length=500.0, spacing=0.25, rng=3,
+                                      wavelength_min=2.0, wavelength_max=100.0)
+    time = np.arange(0.0, 2.0, 0.005)
+    run = track_run_response(model, realisation, time, speed=25.0, in_phase=True)
+    expected = realisation.elevation(25.0 * time)
+    for axle in range(4):
+        np.testing.assert_allclose(run.track_displacement[:, axle], expected, rtol=0, atol=1e-15)

@@ -3,6 +3,14 @@
 Needs the optional ``notebooks`` dependencies (plotly): ``pip install coach_model[notebooks]``.
 """
 
+from ..tables import (
+    mode_table,
+    mode_table_html,
+    mode_table_text,
+    rms_table,
+    rms_table_html,
+    rms_table_text,
+)
 from .modes import (
     DEFAULT_MODE_COUNT,
     X_AXIS_TITLE,
@@ -10,9 +18,6 @@ from .modes import (
     frequency_comparison_plot,
     frequency_table_figure,
     mode_shape_plot,
-    mode_table,
-    mode_table_html,
-    mode_table_text,
     normalised_body_shapes,
     refresh_mode_shape_figure,
 )
@@ -22,9 +27,6 @@ from .response import (
     psd_plot,
     refresh_figure,
     rms_plot,
-    rms_table,
-    rms_table_html,
-    rms_table_text,
     rms_vs_speed_plot,
     squared_unit,
     time_history_plot,

@@ -30,9 +30,14 @@ import plotly.graph_objects as go
 from numpy.typing import NDArray
 
 from ..errors import ParameterError
-from ..modal import DampedModes, UndampedModes, energy_fractions
-from ..modal.classify import ENERGY_GROUPS
-from ._tables import html_table, text_table
+from ..modal import DampedModes, UndampedModes
+from ..tables import (
+    check_modes,
+    formatted_mode_table,
+    mode_count,
+    mode_frequencies_hz,
+    mode_table,
+)
 
 __all__ = [
     "DEFAULT_MODE_COUNT",
@@ -41,9 +46,6 @@ __all__ = [
     "frequency_comparison_plot",
     "frequency_table_figure",
     "mode_shape_plot",
-    "mode_table",
-    "mode_table_html",
-    "mode_table_text",
     "normalised_body_shapes",
     "refresh_mode_shape_figure",
 ]
@@ -64,33 +66,13 @@ _PEAK_TIE = 1e-6
 Modes = UndampedModes | DampedModes
 
 
-def _check_modes(modes: Any, key: str = "modes") -> None:
-    if not isinstance(modes, UndampedModes | DampedModes):
-        raise ParameterError(key, type(modes).__name__,
-                             "an UndampedModes or DampedModes object (coach_model.undamped_modes "
-                             "or coach_model.damped_modes)")
-
-
-def _n_modes(modes: Modes) -> int:
-    if isinstance(modes, UndampedModes):
-        return modes.angular_frequencies.size
-    return modes.mode_indices.size
-
-
-def _frequencies_hz(modes: Modes) -> NDArray[np.float64]:
-    """Undamped natural frequencies, or the damped modes' natural frequencies |lambda|/2pi [Hz]."""
-    if isinstance(modes, UndampedModes):
-        return modes.frequencies_hz
-    return modes.natural_frequencies_hz
-
-
 def _default_indices(modes: Modes) -> list[int]:
     body = [i for i, label in enumerate(modes.labels) if "body" in label]
     return body[:DEFAULT_MODE_COUNT]
 
 
 def _check_indices(modes: Modes, indices: Any) -> list[int]:
-    n = _n_modes(modes)
+    n = mode_count(modes)
     allowed = f"a non-empty sequence of distinct integers 0 <= i < {n} (0-based mode positions)"
     if indices is None:
         return _default_indices(modes)
@@ -111,16 +93,6 @@ def _check_n_points(n_points: Any) -> int:
             or not 2 <= n_points <= _MAX_POINTS):
         raise ParameterError("n_points", n_points, f"an integer, 2 <= n_points <= {_MAX_POINTS}")
     return int(n_points)
-
-
-def _check_max_modes(modes: Modes, max_modes: Any) -> int:
-    n = _n_modes(modes)
-    if max_modes is None:
-        return n
-    if (isinstance(max_modes, bool | np.bool_) or not isinstance(max_modes, numbers.Integral)
-            or max_modes < 1):
-        raise ParameterError("max_modes", max_modes, "None or an integer >= 1")
-    return min(int(max_modes), n)
 
 
 def _normalise(w: NDArray, shapes: NDArray) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
@@ -169,7 +141,7 @@ def normalised_body_shapes(modes: Modes, x: Any, *,
     ParameterError
         For a bad ``modes``, ``x`` or ``indices``.
     """
-    _check_modes(modes)
+    check_modes(modes)
     chosen = _check_indices(modes, indices)
     w = modes.body_shapes(x)[:, chosen]
     shapes = modes.shapes[:, chosen]
@@ -177,7 +149,7 @@ def normalised_body_shapes(modes: Modes, x: Any, *,
 
 
 def _legend_name(modes: Modes, index: int, at_rest: bool) -> str:
-    frequency = _frequencies_hz(modes)[index]
+    frequency = mode_frequencies_hz(modes)[index]
     text = f"mode {index + 1}: {frequency:.2f} Hz"
     if isinstance(modes, DampedModes):
         text += f", ζ = {100.0 * modes.damping_ratios[index]:.1f} %"
@@ -213,7 +185,7 @@ def _title(modes: Modes) -> str:
 
 def _content(modes: Modes, indices: Any, n_points: Any) -> dict[str, Any]:
     """Validated inputs turned into what the figure shows: traces and layout parts."""
-    _check_modes(modes)
+    check_modes(modes)
     chosen = _check_indices(modes, indices)
     n_points = _check_n_points(n_points)
     length = modes.model.params.body_length
@@ -318,63 +290,6 @@ def refresh_mode_shape_figure(figure: go.Figure, modes: Modes, *,
     return figure
 
 
-def mode_table(modes: Modes, *, max_modes: int | None = None) -> list[dict[str, Any]]:
-    """The modes as rows: number, frequency, (damping) and label, and where the energy lies.
-
-    Parameters
-    ----------
-    modes : UndampedModes or DampedModes
-    max_modes : int, optional
-        Keep only the lowest ``max_modes`` modes. Default: all.
-
-    Returns
-    -------
-    list of dict
-        One dict per mode, ascending frequency, with keys ``"mode"`` (1-based number),
-        ``"frequency_hz"`` (undamped: natural frequency; damped: ``|lambda| / 2 pi``) [Hz],
-        for damped modes also ``"damping_ratio"`` [-] and ``"damped_frequency_hz"`` [Hz],
-        ``"label"``, and ``"energy_body"``, ``"energy_bogies"``, ``"energy_axles"``,
-        ``"energy_seat"``: the share of the mode's kinetic energy in each part [-] (summing to 1;
-        for damped modes that of the complex displacement shape, ``psi^H M psi`` split by part).
-    """
-    _check_modes(modes)
-    count = _check_max_modes(modes, max_modes)
-    frequency = _frequencies_hz(modes)
-    if isinstance(modes, UndampedModes):
-        energy = modes.energy_fractions
-    else:
-        energy = energy_fractions(modes.model, modes.shapes)
-    rows = []
-    for i in range(count):
-        row: dict[str, Any] = {"mode": i + 1, "frequency_hz": float(frequency[i])}
-        if isinstance(modes, DampedModes):
-            row["damping_ratio"] = float(modes.damping_ratios[i])
-            row["damped_frequency_hz"] = float(modes.damped_frequencies_hz[i])
-        row["label"] = modes.labels[i]
-        for group in ENERGY_GROUPS:
-            row[f"energy_{group}"] = float(energy[group][i])
-        rows.append(row)
-    return rows
-
-
-#: Column headers (with units) and formats of the table keys.
-_COLUMNS = {
-    "mode": ("mode", "{:d}"),
-    "frequency_hz": ("frequency [Hz]", "{:.3f}"),
-    "damping_ratio": ("damping ratio [-]", "{:.4f}"),
-    "damped_frequency_hz": ("damped frequency [Hz]", "{:.3f}"),
-    "label": ("label", "{}"),
-    **{f"energy_{group}": (f"KE {group} [-]", "{:.3f}") for group in ENERGY_GROUPS},
-}
-
-
-def _formatted(rows: list[dict[str, Any]]) -> tuple[list[str], list[list[str]]]:
-    keys = list(rows[0]) if rows else []
-    headers = [_COLUMNS[key][0] for key in keys]
-    cells = [[_COLUMNS[key][1].format(row[key]) for key in keys] for row in rows]
-    return headers, cells
-
-
 def frequency_table_figure(modes: Modes, *, max_modes: int | None = None) -> go.Figure:
     """The mode table (:func:`mode_table`) as a plotly ``Table`` figure.
 
@@ -389,48 +304,13 @@ def frequency_table_figure(modes: Modes, *, max_modes: int | None = None) -> go.
     plotly.graph_objects.Figure
         One ``Table`` trace; headers carry the units, frequencies in [Hz].
     """
-    headers, cells = _formatted(mode_table(modes, max_modes=max_modes))
+    headers, cells = formatted_mode_table(mode_table(modes, max_modes=max_modes))
     columns = [list(column) for column in zip(*cells, strict=True)] if cells else []
     figure = go.Figure(go.Table(header={"values": headers, "align": "left"},
                                 cells={"values": columns, "align": "left"}))
     figure.update_layout(title=_title(modes).replace("Body mode shapes", "Modes"),
                          template="plotly_white")
     return figure
-
-
-def mode_table_text(modes: Modes, *, max_modes: int | None = None) -> str:
-    """The mode table (:func:`mode_table`) as fixed-width text, one mode per line.
-
-    Parameters
-    ----------
-    modes : UndampedModes or DampedModes
-    max_modes : int, optional
-        Keep only the lowest ``max_modes`` modes. Default: all.
-
-    Returns
-    -------
-    str
-        Header line (units in brackets) then one line per mode.
-    """
-    headers, cells = _formatted(mode_table(modes, max_modes=max_modes))
-    return text_table(headers, cells, left={headers.index("label")})
-
-
-def mode_table_html(modes: Modes, *, max_modes: int | None = None) -> str:
-    """The mode table (:func:`mode_table`) as an HTML ``<table>`` (for an ipywidgets HTML).
-
-    Parameters
-    ----------
-    modes : UndampedModes or DampedModes
-    max_modes : int, optional
-        Keep only the lowest ``max_modes`` modes. Default: all.
-
-    Returns
-    -------
-    str
-        HTML text, labels escaped.
-    """
-    return html_table(*_formatted(mode_table(modes, max_modes=max_modes)))
 
 
 def frequency_comparison_plot(modes_by_name: Mapping[str, Modes], *,
@@ -469,10 +349,10 @@ def frequency_comparison_plot(modes_by_name: Mapping[str, Modes], *,
     per_model: dict[str, dict[str, float]] = {}
     lowest: dict[str, float] = {}
     for name, modes in modes_by_name.items():
-        _check_modes(modes, key=f"modes_by_name[{name!r}]")
+        check_modes(modes, key=f"modes_by_name[{name!r}]")
         seen: dict[str, int] = {}
         values: dict[str, float] = {}
-        for label, frequency in zip(modes.labels, _frequencies_hz(modes), strict=True):
+        for label, frequency in zip(modes.labels, mode_frequencies_hz(modes), strict=True):
             if max_frequency_hz is not None and frequency > max_frequency_hz:
                 continue
             seen[label] = seen.get(label, 0) + 1

@@ -36,8 +36,8 @@ from ..errors import ParameterError
 from ..response.frequency import FrequencyResponse
 from ..response.random import RandomResponse
 from ..response.time_response import TimeResponse
+from ..tables import common_outputs, random_cases, select_outputs
 from ..track.spectra import TrackSpectrum
-from ._tables import html_table, text_table
 
 __all__ = [
     "KMH_PER_MS",
@@ -45,9 +45,6 @@ __all__ = [
     "psd_plot",
     "refresh_figure",
     "rms_plot",
-    "rms_table",
-    "rms_table_html",
-    "rms_table_text",
     "rms_vs_speed_plot",
     "squared_unit",
     "time_history_plot",
@@ -94,24 +91,6 @@ def _check_bool(key: str, value: Any) -> bool:
     return bool(value)
 
 
-def _select(available: Sequence[str], names: Any, key: str = "names") -> list[str]:
-    """Validated subset of ``available`` (None: all), in the order given."""
-    allowed = f"None, one name or a non-empty sequence of distinct names among {list(available)}"
-    if names is None:
-        return list(available)
-    if isinstance(names, str):
-        names = [names]
-    if not isinstance(names, Sequence) or isinstance(names, bytes):
-        raise ParameterError(key, names, allowed)
-    chosen = list(names)
-    if not chosen or len(set(chosen)) != len(chosen):
-        raise ParameterError(key, names, allowed)
-    for name in chosen:
-        if name not in available:
-            raise ParameterError(key, name, allowed)
-    return chosen
-
-
 def _panels(units: Sequence[str]) -> tuple[list[str], list[int]]:
     """Distinct units in order of appearance, and the 1-based panel row of each entry."""
     distinct: list[str] = []
@@ -149,7 +128,8 @@ def _axes(figure: go.Figure, n_rows: int, *, x_title: str, y_titles: Sequence[st
 
 # --- frequency response ---------------------------------------------------------------------
 
-def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str | None = None,
+def frequency_response_plot(fr: FrequencyResponse, *,
+                            outputs: Sequence[str] | str | None = None,
                             quantity: str = "magnitude", log_x: bool = True,
                             log_y: bool | None = None) -> go.Figure:
     """Transfer functions against frequency, one line per output.
@@ -158,7 +138,7 @@ def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str
     ----------
     fr : FrequencyResponse
         From :func:`coach_model.response.frequency.frequency_response`.
-    names : str or sequence of str, optional
+    outputs : str or sequence of str, optional
         Outputs to draw, among ``fr.names``. Default: all.
     quantity : {"magnitude", "phase"}, optional
         ``"magnitude"`` (default): ``|H|`` = ``fr.magnitude`` [fr.units], one panel per unit;
@@ -177,7 +157,7 @@ def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str
     Raises
     ------
     ParameterError
-        For a bad ``fr``, ``names``, ``quantity``, ``log_x`` or ``log_y``.
+        For a bad ``fr``, ``outputs``, ``quantity``, ``log_x`` or ``log_y``.
     """
     if not isinstance(fr, FrequencyResponse):
         raise ParameterError("fr", type(fr).__name__,
@@ -186,7 +166,7 @@ def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str
         raise ParameterError("quantity", quantity, "'magnitude' or 'phase'")
     log_x = _check_bool("log_x", log_x)
     log_y = (quantity == "magnitude") if log_y is None else _check_bool("log_y", log_y)
-    chosen = _select(fr.names, names)
+    chosen = select_outputs(fr.names, outputs)
     columns = [fr.names.index(name) for name in chosen]
     units = [fr.units[k] for k in columns]
     if quantity == "magnitude":
@@ -207,7 +187,7 @@ def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str
           log_y=log_y)
     source = "track profile under the leading axle" if fr.input == "track" else \
         "unit wheel-rail forces"
-    delays = ("all axles in phase" if fr.speed is None
+    delays = ("all axles in phase" if fr.in_phase
               else f"axles delayed at {_speed_text(fr.speed)}")
     figure.update_layout(title={"text": f"Frequency response ({quantity}) from the {source}, "
                                         f"{delays}"},
@@ -216,40 +196,6 @@ def frequency_response_plot(fr: FrequencyResponse, *, names: Sequence[str] | str
 
 
 # --- random response ------------------------------------------------------------------------
-
-def _responses(responses: Any, key: str = "responses") -> dict[str, RandomResponse]:
-    allowed = "a RandomResponse or a non-empty mapping of labels to RandomResponse"
-    if isinstance(responses, RandomResponse):
-        return {"": responses}
-    if not isinstance(responses, Mapping) or not responses:
-        raise ParameterError(key, type(responses).__name__, allowed)
-    out: dict[str, RandomResponse] = {}
-    for label, response in responses.items():
-        if not isinstance(response, RandomResponse):
-            raise ParameterError(f"{key}[{label!r}]", type(response).__name__, allowed)
-        out[str(label)] = response
-    return out
-
-
-def _common_names(responses: Mapping[str, RandomResponse], names: Any,
-                  key: str = "names") -> list[str]:
-    first = next(iter(responses.values()))
-    chosen = _select(first.names, names, key)
-    for label, response in responses.items():
-        for name in chosen:
-            if name not in response.names:
-                raise ParameterError(key, name, f"an output of every response ({label!r} has "
-                                                f"{list(response.names)})")
-            unit = response.units[response.names.index(name)]
-            if unit != first.units[first.names.index(name)]:
-                raise ParameterError("responses", label,
-                                     f"responses giving {name!r} in one unit")
-    return chosen
-
-
-def _unit_of(response: RandomResponse, name: str) -> str:
-    return response.units[response.names.index(name)]
-
 
 def _rms_text(value: float, unit: str) -> str:
     return "r.m.s. inf (not finite under white noise)" if math.isinf(value) else \
@@ -268,7 +214,7 @@ def _random_title(responses: Mapping[str, RandomResponse]) -> str:
 
 
 def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
-             names: Sequence[str] | str | None = None, per: str = "hz", log_x: bool = True,
+             outputs: Sequence[str] | str | None = None, per: str = "hz", log_x: bool = True,
              log_y: bool = True) -> go.Figure:
     """One-sided power spectral densities of the outputs, with their r.m.s. in the legend.
 
@@ -278,7 +224,7 @@ def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
         From :func:`coach_model.response.random.random_response`; a mapping (e.g.
         ``{"exact": r1, "modal (thesis)": r2}``) draws several on the same axes, one line style
         per response, one colour per output.
-    names : str or sequence of str, optional
+    outputs : str or sequence of str, optional
         Outputs to draw (among every response's names). Default: all of the first response's.
     per : {"hz", "rad/s"}, optional
         ``"hz"`` (default): x ``frequencies_hz`` [Hz], y ``psd_per_hz`` [unit^2/Hz];
@@ -295,15 +241,15 @@ def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
     Raises
     ------
     ParameterError
-        For bad ``responses``, ``names``, ``per``, ``log_x`` or ``log_y``.
+        For bad ``responses``, ``outputs``, ``per``, ``log_x`` or ``log_y``.
     """
-    cases = _responses(responses)
+    cases = random_cases(responses)
     if per not in ("hz", "rad/s"):
         raise ParameterError("per", per, "'hz' (unit^2/Hz) or 'rad/s' (unit^2/(rad/s))")
     log_x, log_y = _check_bool("log_x", log_x), _check_bool("log_y", log_y)
-    chosen = _common_names(cases, names)
+    chosen = common_outputs(cases, outputs)
     first = next(iter(cases.values()))
-    distinct, rows = _panels([_unit_of(first, name) for name in chosen])
+    distinct, rows = _panels([first.unit(name) for name in chosen])
     per_text = "Hz" if per == "hz" else "(rad/s)"
     figure = _figure(len(distinct))
     for j, (label, response) in enumerate(cases.items()):
@@ -343,17 +289,17 @@ def _finite_array(key: str, value: Any, *, ndim: int, positive: bool, unit: str
 
 
 def _names_and_units(names: Any, units: Any, count: int) -> tuple[list[str], list[str]]:
-    for key, value in (("names", names), ("units", units)):
+    for key, value in (("outputs", names), ("units", units)):
         if (isinstance(value, str) or not isinstance(value, Sequence) or len(value) != count
                 or not all(isinstance(v, str) for v in value)):
             raise ParameterError(key, value, f"a sequence of {count} strings (one per column "
                                              "of rms_values)")
     if len(set(names)) != len(names):
-        raise ParameterError("names", names, "distinct names")
+        raise ParameterError("outputs", names, "distinct names")
     return list(names), list(units)
 
 
-def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
+def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, outputs: Sequence[str],
              units: Sequence[str], title: str | None = None) -> go.Figure:
     """Root-mean-square values against running speed, one line per output.
 
@@ -363,7 +309,7 @@ def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
         Running speeds [m/s], finite and > 0, distinct (drawn in increasing order).
     rms_values : array_like, shape (n_speed, n_out)
         r.m.s. of each output at each speed [its unit], finite and >= 0.
-    names : sequence of str, length n_out
+    outputs : sequence of str, length n_out
         Output names (legend).
     units : sequence of str, length n_out
         Output units; one panel per unit, its y-axis title ``"r.m.s. [unit]"``.
@@ -380,7 +326,7 @@ def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
     ------
     ParameterError
         For speeds or values not finite / out of range, shapes that do not match, repeated
-        speeds, or names / units of the wrong length.
+        speeds, or outputs / units of the wrong length.
     """
     v = _finite_array("speeds", speeds, ndim=1, positive=True, unit="m/s")
     values = _finite_array("rms_values", rms_values, ndim=2, positive=False, unit="output unit")
@@ -391,7 +337,7 @@ def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
         raise ParameterError("speeds", speeds, "distinct speeds [m/s]")
     if title is not None and not isinstance(title, str):
         raise ParameterError("title", title, "None or a string")
-    names, units = _names_and_units(names, units, values.shape[1])
+    names, units = _names_and_units(outputs, units, values.shape[1])
     order = np.argsort(v)
     v, values = v[order], values[order]
     distinct, rows = _panels(units)
@@ -411,14 +357,14 @@ def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, names: Sequence[str],
 
 
 def rms_vs_speed_plot(responses: Sequence[RandomResponse], *,
-                      names: Sequence[str] | str | None = None) -> go.Figure:
+                      outputs: Sequence[str] | str | None = None) -> go.Figure:
     """r.m.s. of the outputs against speed, from random responses computed at several speeds.
 
     Parameters
     ----------
     responses : sequence of RandomResponse
         One per speed (distinct ``speed``), all with the chosen outputs in the same units.
-    names : str or sequence of str, optional
+    outputs : str or sequence of str, optional
         Outputs to draw. Default: all of the first response's.
 
     Returns
@@ -430,103 +376,24 @@ def rms_vs_speed_plot(responses: Sequence[RandomResponse], *,
     Raises
     ------
     ParameterError
-        For a bad ``responses`` (empty, not RandomResponse, repeated speeds) or ``names``, or an
+        For a bad ``responses`` (empty, not RandomResponse, repeated speeds) or ``outputs``, or an
         r.m.s. that is not finite.
     """
     if isinstance(responses, RandomResponse | Mapping | str) or not isinstance(responses,
                                                                                Sequence):
         raise ParameterError("responses", type(responses).__name__,
                              "a non-empty sequence of RandomResponse, one per speed")
-    cases = _responses({str(i): r for i, r in enumerate(responses)} or None)
-    chosen = _common_names(cases, names)
+    cases = random_cases({str(i): r for i, r in enumerate(responses)} or None)
+    chosen = common_outputs(cases, outputs)
     first = next(iter(cases.values()))
     speeds = [r.speed for r in cases.values()]
-    values = [[r.rms_of(name) for name in chosen] for r in cases.values()]
+    values = [[r[name] for name in chosen] for r in cases.values()]
     spectra = sorted({r.spectrum_name for r in cases.values()})
     methods = sorted({r.method for r in cases.values()})
     phase = ", axles in phase" if all(r.in_phase for r in cases.values()) else ""
     title = f"r.m.s. against speed, {', '.join(spectra)}, {', '.join(methods)} method{phase}"
-    return rms_plot(speeds, values, names=chosen, units=[_unit_of(first, n) for n in chosen],
+    return rms_plot(speeds, values, outputs=chosen, units=[first.unit(n) for n in chosen],
                     title=title)
-
-
-# --- r.m.s. tables --------------------------------------------------------------------------
-
-def rms_table(responses: RandomResponse | Mapping[str, RandomResponse], *,
-              names: Sequence[str] | str | None = None) -> list[dict[str, Any]]:
-    """The r.m.s. values as rows, one per response (case).
-
-    Parameters
-    ----------
-    responses : RandomResponse or mapping of str to RandomResponse
-        One response, or several keyed by a case label.
-    names : str or sequence of str, optional
-        Outputs (columns). Default: all of the first response's.
-
-    Returns
-    -------
-    list of dict
-        Keys ``"case"`` (label; the spectrum's name for a single response), ``"speed"`` [m/s],
-        ``"method"``, then one key per output name: its r.m.s. [its unit].
-    """
-    cases = _responses(responses)
-    chosen = _common_names(cases, names)
-    rows = []
-    for label, response in cases.items():
-        row: dict[str, Any] = {"case": label or response.spectrum_name,
-                               "speed": response.speed, "method": response.method}
-        row.update({name: response.rms_of(name) for name in chosen})
-        rows.append(row)
-    return rows
-
-
-def _table_cells(responses: Any, names: Any) -> tuple[list[str], list[list[str]]]:
-    cases = _responses(responses)
-    chosen = _common_names(cases, names)
-    first = next(iter(cases.values()))
-    headers = ["case", "speed [m/s]", "method",
-               *(f"{name} [{_unit_of(first, name)}]" for name in chosen)]
-    cells = [[str(row["case"]), f"{row['speed']:g}", str(row["method"]),
-              *(f"{row[name]:.4g}" for name in chosen)]
-             for row in rms_table(cases, names=chosen)]
-    return headers, cells
-
-
-def rms_table_text(responses: RandomResponse | Mapping[str, RandomResponse], *,
-                   names: Sequence[str] | str | None = None) -> str:
-    """The r.m.s. table (:func:`rms_table`) as fixed-width text, one case per line.
-
-    Parameters
-    ----------
-    responses : RandomResponse or mapping of str to RandomResponse
-    names : str or sequence of str, optional
-        Outputs (columns). Default: all of the first response's.
-
-    Returns
-    -------
-    str
-        Header line (units in brackets) then one line per case, r.m.s. to 4 significant digits.
-    """
-    headers, cells = _table_cells(responses, names)
-    return text_table(headers, cells, left={0, 2})
-
-
-def rms_table_html(responses: RandomResponse | Mapping[str, RandomResponse], *,
-                   names: Sequence[str] | str | None = None) -> str:
-    """The r.m.s. table (:func:`rms_table`) as an HTML ``<table>`` (for an ipywidgets HTML).
-
-    Parameters
-    ----------
-    responses : RandomResponse or mapping of str to RandomResponse
-    names : str or sequence of str, optional
-        Outputs (columns). Default: all of the first response's.
-
-    Returns
-    -------
-    str
-        HTML text, escaped.
-    """
-    return html_table(*_table_cells(responses, names))
 
 
 # --- time histories -------------------------------------------------------------------------
@@ -535,7 +402,7 @@ def _time_title(response: TimeResponse) -> str:
     amplitude = getattr(response, "amplitude", None)
     if amplitude is None:
         return "Time response to the track profile"
-    if response.speed is None:
+    if response.in_phase:
         case = "all axles in phase"
     else:
         case = f"travelling wave of {response.wavelength:g} m at {_speed_text(response.speed)}"
@@ -544,22 +411,18 @@ def _time_title(response: TimeResponse) -> str:
             f" {case}{damping}, from rest at t = 0")
 
 
-def time_history_plot(response: TimeResponse, *, names: Sequence[str] | str | None = None,
-                      quantity: str = "acceleration", show_track: bool = False) -> go.Figure:
-    """Time histories of a time (or transient harmonic) response.
+def time_history_plot(response: TimeResponse, *, outputs: Sequence[str] | str | None = None,
+                      show_track: bool = False) -> go.Figure:
+    """Time histories of a time (or transient harmonic, or track run) response.
 
     Parameters
     ----------
     response : TimeResponse or HarmonicResponse
-        From :func:`coach_model.response.time_response.time_response` or
-        :func:`coach_model.response.harmonic.harmonic_response`.
-    names : str or sequence of str, optional
-        Named outputs to draw, among those the response computed (``response.outputs``).
-        Default None: the body at ``response.positions`` and the seat (when the model has one),
-        as ``quantity``.
-    quantity : {"acceleration", "displacement"}, optional
-        For the default traces: ``body_acceleration`` / ``seat_acceleration`` [m/s^2] (default)
-        or ``body_displacement`` / ``seat_displacement`` [m]. Ignored when ``names`` is given.
+        From :func:`coach_model.response.time_response.time_response`,
+        :func:`coach_model.response.harmonic.harmonic_response` or
+        :func:`coach_model.response.track_run.track_run_response`.
+    outputs : str or sequence of str, optional
+        Outputs to draw, among ``response.names``. Default: all.
     show_track : bool, optional
         Also draw the track profile under each axle, ``response.track_displacement`` [m].
         Default False.
@@ -567,36 +430,21 @@ def time_history_plot(response: TimeResponse, *, names: Sequence[str] | str | No
     Returns
     -------
     plotly.graph_objects.Figure
-        One ``Scatter`` per quantity drawn: x ``response.time`` [s], y the stored values; one
-        panel per unit.
+        One ``Scatter`` per quantity drawn: x ``response.time`` [s], y the stored values
+        (``response[name]``); one panel per unit.
 
     Raises
     ------
     ParameterError
-        For a bad ``response``, ``names`` (not computed), ``quantity`` or ``show_track``.
+        For a bad ``response``, ``outputs`` (not computed) or ``show_track``.
     """
     if not isinstance(response, TimeResponse):
         raise ParameterError("response", type(response).__name__,
                              "a TimeResponse or HarmonicResponse (coach_model.response)")
-    if quantity not in ("acceleration", "displacement"):
-        raise ParameterError("quantity", quantity, "'acceleration' or 'displacement'")
     show_track = _check_bool("show_track", show_track)
-    series: list[tuple[str, str, NDArray[np.float64]]] = []
-    if names is None:
-        body = response.body_acceleration if quantity == "acceleration" else \
-            response.body_displacement
-        seat = response.seat_acceleration if quantity == "acceleration" else \
-            response.seat_displacement
-        unit = "m/s^2" if quantity == "acceleration" else "m"
-        for j, x in enumerate(response.positions):
-            series.append((f"body {quantity} at x = {x:g} m", unit, body[:, j]))
-        if seat is not None:
-            series.append((f"seat {quantity}", unit, seat))
-    else:
-        available = () if response.outputs is None else response.outputs.names
-        for name in _select(available, names):
-            k = available.index(name)
-            series.append((name, response.outputs.units[k], response.output_values[:, k]))
+    series: list[tuple[str, str, NDArray[np.float64]]] = [
+        (name, response.unit(name), response[name])
+        for name in select_outputs(response.names, outputs)]
     if show_track:
         for i in range(response.track_displacement.shape[1]):
             series.append((f"track under axle {i + 1}", "m", response.track_displacement[:, i]))
@@ -606,7 +454,7 @@ def time_history_plot(response: TimeResponse, *, names: Sequence[str] | str | No
         trace = go.Scatter(x=response.time, y=y, mode="lines", name=f"{name} [{unit}]",
                            line={"color": _COLOURS[i % len(_COLOURS)]})
         _add(figure, trace, row, len(distinct))
-    kinds = {"m/s^2": "acceleration", "m": "displacement"} if names is None else {}
+    kinds = {"m/s^2": "acceleration", "m/s": "velocity", "m": "displacement"}
     y_titles = [f"{kinds.get(u, 'output')} [{u}]" for u in distinct]
     _axes(figure, len(distinct), x_title="time [s]", y_titles=y_titles, log_x=False,
           log_y=False)

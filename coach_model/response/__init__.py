@@ -1,5 +1,12 @@
 """Responses of the coach to track input.
 
+Every analysis returns a :class:`ResponseResult` (``names``, ``units``, ``values``,
+``result[name]``, ``.plot()``) and takes the same arguments the same way: ``outputs=`` (names,
+keyword, default the floor acceleration over each pivot and at the centre, and the seat's),
+``speed=`` with ``in_phase=True`` for all axles in phase, ``modes=`` (damped, undamped or both in
+a tuple), ``time`` second and positional.
+
+- :mod:`.result`: the shared result base;
 - :mod:`.outputs`: named outputs (body displacement/acceleration at x, seat, deflections, DOFs);
 - :mod:`.track_input`: how one profile reaches the four axles (delays at speed v, or in phase);
 - :mod:`.harmonic`: transient response to harmonic track input, closed-form modal superposition;
@@ -10,24 +17,28 @@
   method).
 """
 
-from .frequency import FrequencyResponse, frequency_response, wheel_force_input
+from ._common import default_output_names
+from .frequency import INPUTS, FrequencyResponse, frequency_response, wheel_force_input
 from .harmonic import HarmonicResponse, harmonic_response
 from .outputs import Output, OutputSet, output, output_set
 from .random import RandomResponse, modal_damping_coupling, random_response
+from .result import ResponseResult
 from .time_response import TimeResponse, time_response
-from .track_input import axle_delays, axle_phase_factors, check_speed
+from .track_input import axle_delays, axle_phase_factors
 from .track_run import track_run_response
 
 __all__ = [
+    "INPUTS",
     "FrequencyResponse",
     "HarmonicResponse",
     "Output",
     "OutputSet",
     "RandomResponse",
+    "ResponseResult",
     "TimeResponse",
     "axle_delays",
     "axle_phase_factors",
-    "check_speed",
+    "default_output_names",
     "frequency_response",
     "harmonic_response",
     "modal_damping_coupling",

@@ -27,13 +27,13 @@ Conventions
 - Phasors ``exp(+j omega t)``; ``frequencies_hz`` are ``f = omega / (2 pi)`` [Hz], >= 0.
 - Track input (``input="track"``): the reference is the track profile under the LEADING axle
   [m]; axle i sees it ``tau_i = (x_i - x_1) / v`` later, i.e. multiplied by
-  ``exp(-j omega tau_i)`` (:mod:`coach_model.response.track_input`); ``speed=None`` puts all four
-  axles in phase (the thesis's case). A displacement output is then in m per m, an acceleration
-  in (m/s^2) per m, and so on.
+  ``exp(-j omega tau_i)`` (:mod:`coach_model.response.track_input`); ``in_phase=True`` puts all
+  four axles in phase (the thesis's case; ``speed`` may then be left out). A displacement output
+  is then in m per m, an acceleration in (m/s^2) per m, and so on.
 - Force input (``input="force"``): unit upward vertical wheel-rail forces [N] at the four axles
   (see :func:`wheel_force_input`), the rail held still (``u = 0``: the deflections measured
   against the rail read the DOFs only); the combined response is that of four equal forces
-  delayed like the track input (in phase when ``speed`` is None). Outputs per newton.
+  delayed like the track input (in phase with ``in_phase=True``). Outputs per newton.
 - ``per_axle=True`` also returns the receptances from each axle's own input (no delays), shape
   (n_freq, n_out, 4): ``values = sum_i per_axle[..., i] exp(-j omega tau_i)``. The random response
   needs them.
@@ -41,47 +41,47 @@ Conventions
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, modes_of
+from ..modal.modes import DampedModes
 from ..model.assembly import CoachModel
-from .outputs import OutputSet, output_set
-from .track_input import axle_phase_factors, check_speed
+from ..validation import check_bool
+from ._common import (
+    BLOCK,
+    TWO_PI,
+    ModesArgument,
+    OutputsArgument,
+    check_frequencies,
+    check_model,
+    delays_and_speed,
+    derivative_powers,
+    resolve_outputs,
+    select_modes,
+)
+from .outputs import OutputSet
+from .result import ResponseResult
 
-__all__ = ["FrequencyResponse", "frequency_response", "wheel_force_input"]
-
-TWO_PI = 2.0 * np.pi
+__all__ = ["INPUTS", "FrequencyResponse", "frequency_response", "wheel_force_input"]
 
 InputKind = Literal["track", "force"]
 
-#: Frequencies evaluated per block in :meth:`PoleExpansion.evaluate`.
-_BLOCK = 256
-
-
-def _powers(s: NDArray[np.complex128], derivatives: NDArray[np.intp]) -> NDArray[np.complex128]:
-    """``s ** derivatives`` for small integer orders, by products, shape (n_freq, n_out)."""
-    table = [np.ones_like(s)]
-    for _ in range(int(derivatives.max(initial=0))):
-        table.append(table[-1] * s)
-    return np.stack(table, axis=1)[:, derivatives]
-_INPUTS = ("track", "force")
+#: What drives the coach, the same words in every response result: the track profile under the
+#: axles [m], or vertical wheel-rail forces [N].
+INPUTS = ("track", "force")
 
 
 @dataclass(frozen=True, eq=False)
-class FrequencyResponse:
+class FrequencyResponse(ResponseResult):
     """Complex frequency response of a coach's outputs.
 
     Attributes
     ----------
-    frequencies_hz : ndarray, shape (n_freq,)
-        Frequencies [Hz], strictly increasing, >= 0.
     names : tuple of str
         Output names (see :mod:`coach_model.response.outputs`).
     units : tuple of str
@@ -89,22 +89,26 @@ class FrequencyResponse:
         (``"(m/s^2)/m"``) or per newton of wheel-rail force (``"(m/s^2)/N"``).
     values : ndarray of complex, shape (n_freq, n_out)
         Transfer from the input under the leading axle to each output, the other axles delayed
-        by ``exp(-j omega tau_i)`` at ``speed`` (in phase when ``speed`` is None) [units].
+        by ``exp(-j omega tau_i)`` at ``speed`` (in phase when ``in_phase``) [units].
+    frequencies_hz : ndarray, shape (n_freq,)
+        Frequencies [Hz], strictly increasing, >= 0.
     per_axle : ndarray of complex, shape (n_freq, n_out, 4), or None
         Receptances from each axle's own input, without delays (None unless asked for).
     speed : float or None
-        Running speed used for the delays [m/s]; None: all axles in phase.
+        Running speed used for the delays [m/s]; None when not given (axles in phase).
+    in_phase : bool
+        True when all axles move in phase (no delays).
     input : {"track", "force"}
         What drives the coach: the track profile [m] or wheel-rail forces [N].
     """
 
     frequencies_hz: NDArray[np.float64] = field(repr=False)
-    names: tuple[str, ...]
-    units: tuple[str, ...]
-    values: NDArray[np.complex128] = field(repr=False)
     per_axle: NDArray[np.complex128] | None = field(repr=False)
     speed: float | None
+    in_phase: bool
     input: str
+
+    _plot_function: ClassVar[str] = "frequency_response_plot"
 
     @property
     def angular_frequencies(self) -> NDArray[np.float64]:
@@ -120,23 +124,6 @@ class FrequencyResponse:
     def phase(self) -> NDArray[np.float64]:
         """Phase of ``values`` [rad], in (-pi, pi]."""
         return np.angle(self.values)
-
-    def __getitem__(self, name: str) -> NDArray[np.complex128]:
-        """The transfer function of one output.
-
-        Parameters
-        ----------
-        name : str
-            One of ``names``.
-
-        Returns
-        -------
-        ndarray of complex, shape (n_freq,)
-            [its unit].
-        """
-        if name not in self.names:
-            raise ParameterError("name", name, f"one of {', '.join(self.names)}")
-        return self.values[:, self.names.index(name)]
 
 
 # --- inputs and validation ---------------------------------------------------------------------
@@ -171,67 +158,9 @@ def wheel_force_input(model: CoachModel) -> NDArray[np.float64]:
     return F
 
 
-def check_frequencies(frequencies_hz: ArrayLike, *, name: str = "frequencies_hz",
-                      positive: bool = False) -> NDArray[np.float64]:
-    """Validate a frequency vector.
-
-    Parameters
-    ----------
-    frequencies_hz : array_like
-        Frequencies [Hz]: 1-D, non-empty, finite, >= 0 (> 0 when ``positive``), strictly
-        increasing.
-    name : str, optional
-        Argument name for the error message.
-    positive : bool, optional
-        Require every frequency > 0.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-    """
-    bound = "> 0" if positive else ">= 0"
-    allowed = f"a non-empty 1-D strictly increasing array of finite frequencies {bound} [Hz]"
-    try:
-        f = np.array(frequencies_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(name, frequencies_hz, allowed) from None
-    if f.ndim == 0:
-        f = f.reshape(1)
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)):
-        raise ParameterError(name, frequencies_hz, allowed)
-    low = f <= 0.0 if positive else f < 0.0
-    if np.any(low):
-        raise ParameterError(name, float(f[low][0]), allowed)
-    if np.any(np.diff(f) <= 0.0):
-        k = int(np.flatnonzero(np.diff(f) <= 0.0)[0])
-        raise ParameterError(name, f"{f[k]!r} followed by {f[k + 1]!r}", allowed)
-    return f
-
-
-def as_output_set(model: CoachModel, outputs: str | Sequence[str] | OutputSet) -> OutputSet:
-    """Output names (or an OutputSet of this model) as an OutputSet.
-
-    Parameters
-    ----------
-    model : CoachModel
-    outputs : str, sequence of str or OutputSet
-        See :func:`coach_model.response.output_set`.
-
-    Returns
-    -------
-    OutputSet
-    """
-    if isinstance(outputs, OutputSet):
-        if outputs.dof_weights.shape[1] != model.n_dof:
-            raise ParameterError("outputs", outputs.names,
-                                 f"an OutputSet of this model ({model.n_dof} DOFs), not of one "
-                                 f"with {outputs.dof_weights.shape[1]}")
-        return outputs
-    return output_set(model, outputs)
-
-
-def _check_input(input: object) -> str:
-    if input not in _INPUTS:
+def check_input(input: object) -> str:
+    """``input`` if it is one of :data:`INPUTS`, else ParameterError("input")."""
+    if input not in INPUTS:
         raise ParameterError("input", input, "'track' (profile [m]) or 'force' (wheel-rail [N])")
     return str(input)
 
@@ -286,12 +215,12 @@ class PoleExpansion:
         """
         s = 1j * np.asarray(omega, dtype=float)
         n_out = self.right.shape[0]
-        powers = _powers(s, self.derivatives)
+        powers = derivative_powers(s, self.derivatives)
         # Blocks of frequencies keep the temporaries small (in cache, no fresh pages per call).
         if phase is None:
             out = np.empty((s.size, n_out, 4), dtype=complex)
-            for k in range(0, s.size, _BLOCK):
-                block = slice(k, k + _BLOCK)
+            for k in range(0, s.size, BLOCK):
+                block = slice(k, k + BLOCK)
                 sb = s[block, None]
                 g = 1.0 / (sb - self.poles)
                 modal = g[:, :, None] * (self.input_u + sb[:, :, None] * self.input_v)
@@ -304,11 +233,11 @@ class PoleExpansion:
         input_v_t = np.ascontiguousarray(self.input_v.T)
         phase = np.ascontiguousarray(phase, dtype=complex)
         n_p = self.poles.size
-        g_buffer = np.empty((_BLOCK, n_p), dtype=complex)
-        b_buffer = np.empty((_BLOCK, n_p), dtype=complex)
-        c_buffer = np.empty((_BLOCK, n_p), dtype=complex)
-        for k in range(0, s.size, _BLOCK):
-            size = min(_BLOCK, s.size - k)
+        g_buffer = np.empty((BLOCK, n_p), dtype=complex)
+        b_buffer = np.empty((BLOCK, n_p), dtype=complex)
+        c_buffer = np.empty((BLOCK, n_p), dtype=complex)
+        for k in range(0, s.size, BLOCK):
+            size = min(BLOCK, s.size - k)
             sb = s[k:k + size, None]
             phase_block = phase[k:k + size]
             g, b, c = g_buffer[:size], b_buffer[:size], c_buffer[:size]
@@ -416,10 +345,11 @@ def _units(outputs: OutputSet, input: str) -> tuple[str, ...]:
     return tuple(f"({u})/{per}" if "/" in u else f"{u}/{per}" for u in outputs.units)
 
 
-def frequency_response(model: CoachModel, frequencies_hz: ArrayLike,
-                       outputs: str | Sequence[str] | OutputSet, *, speed: float | None = None,
-                       modes: DampedModes | None = None, per_axle: bool = False,
-                       input: InputKind = "track") -> FrequencyResponse:
+def frequency_response(model: CoachModel, frequencies_hz: ArrayLike, *,
+                       outputs: OutputsArgument = None, speed: float | None = None,
+                       in_phase: bool = False, input: InputKind = "track",
+                       per_axle: bool = False, modes: ModesArgument = None
+                       ) -> FrequencyResponse:
     """Complex transfer functions from the track profile (or wheel-rail forces) to outputs.
 
     Computed through the complex modal decomposition (see the module docstring), exact for any
@@ -431,21 +361,25 @@ def frequency_response(model: CoachModel, frequencies_hz: ArrayLike,
         The coach.
     frequencies_hz : array_like
         Frequencies [Hz]: 1-D, non-empty, finite, >= 0, strictly increasing.
-    outputs : str, sequence of str or OutputSet
+    outputs : str, sequence of str, OutputSet or None, optional
         Output names (``"body_acceleration@12.5"``, ``"seat_acceleration"``,
         ``"secondary_deflection_1"``, ``"dof:bogie 1 pitch"``, ...; see
-        :mod:`coach_model.response.outputs`) or an OutputSet of this model.
+        :mod:`coach_model.response.outputs`) or an OutputSet of this model. Default None: the
+        floor acceleration over each bogie pivot and at the centre, and the seat's.
     speed : float or None, optional
-        Running speed [m/s], > 0, for the axle delays ``tau_i = (x_i - x_1) / v``; None (default):
-        all axles in phase.
-    modes : DampedModes or None, optional
-        ``coach_model.damped_modes(model)`` computed beforehand (a slider reuses it); None
-        computes them.
-    per_axle : bool, optional
-        Also return the receptances from each axle's own input (no delays). Default False.
+        Running speed [m/s] (within the model's speed range, see
+        :func:`coach_model.validation.check_speed`) for the axle delays
+        ``tau_i = (x_i - x_1) / v``. Required unless ``in_phase``.
+    in_phase : bool, optional
+        All axles in phase (no delays; the thesis's case). Default False.
     input : {"track", "force"}, optional
         ``"track"`` (default): the track profile [m]; ``"force"``: unit vertical wheel-rail
         forces [N] (:func:`wheel_force_input`), the rail held still.
+    per_axle : bool, optional
+        Also return the receptances from each axle's own input (no delays). Default False.
+    modes : DampedModes, or a tuple holding it, or None, optional
+        ``coach_model.damped_modes(model)`` computed beforehand (a slider reuses it); None
+        computes them.
 
     Returns
     -------
@@ -455,31 +389,29 @@ def frequency_response(model: CoachModel, frequencies_hz: ArrayLike,
     Raises
     ------
     ParameterError
-        For bad frequencies (``frequencies_hz``), a speed <= 0 (``speed``), an unknown output or a
-        position outside the body (``output`` / ``outputs``), modes of another model (``modes``),
-        an unknown ``input``.
+        For bad frequencies (``frequencies_hz``), a speed out of range or missing (``speed``),
+        an unknown output or a position outside the body (``output`` / ``outputs``), modes of
+        another model (``modes``), an unknown ``input``.
 
     Examples
     --------
     >>> from coach_model import build_model, presets
     >>> from coach_model.response.frequency import frequency_response
     >>> model = build_model(presets.modern_coach())
-    >>> frf = frequency_response(model, [1.0, 2.0], ["body_acceleration@12.5"], speed=30.0)
+    >>> frf = frequency_response(model, [1.0, 2.0], outputs=["body_acceleration@12.5"],
+    ...                          speed=30.0)
     >>> frf.values.shape
     (2, 1)
     """
+    model = check_model(model)
     f = check_frequencies(frequencies_hz)
-    v = None if speed is None else check_speed(speed)
-    if not isinstance(per_axle, bool):
-        raise ParameterError("per_axle", per_axle, "True or False")
-    kind = _check_input(input)
-    out = as_output_set(model, outputs)
-    expansion = state_expansion(model, out, modes_of(model, modes, damped=True), kind)
+    v, phase_only, delays = delays_and_speed(model, speed, in_phase, speed_required=False)
+    per_axle = check_bool("per_axle", per_axle)
+    kind = check_input(input)
+    out = resolve_outputs(model, outputs)
+    expansion = state_expansion(model, out, select_modes(model, modes, damped=True), kind)
     omega = TWO_PI * f
-    if v is None:
-        phase = np.ones((f.size, 4), dtype=complex)
-    else:
-        phase = axle_phase_factors(model, omega, v)
+    phase = np.exp(-1j * np.outer(omega, delays))
     receptances = None
     if per_axle:
         receptances = expansion.evaluate(omega, None)
@@ -489,5 +421,6 @@ def frequency_response(model: CoachModel, frequencies_hz: ArrayLike,
         values = expansion.evaluate(omega, phase)
     for array in (f, values):
         array.setflags(write=False)
-    return FrequencyResponse(frequencies_hz=f, names=out.names, units=_units(out, kind),
-                             values=values, per_axle=receptances, speed=v, input=kind)
+    return FrequencyResponse(names=out.names, units=_units(out, kind), values=values,
+                             frequencies_hz=f, per_axle=receptances, speed=v,
+                             in_phase=phase_only, input=kind)

@@ -2,9 +2,11 @@
 
 Two kinds of harmonic track input, amplitude ``a`` [m]:
 
-- **in phase** (the thesis's case, ``frequency_hz`` given): every axle's profile is
-  ``u_i(t) = a sin(omega t)`` from ``t = 0``, ``omega = 2 pi frequency_hz``;
-- **travelling** (``wavelength`` and ``speed`` given): a sinusoidal track
+- **in phase** (the thesis's case, ``in_phase=True``): every axle's profile is
+  ``u_i(t) = a sin(omega t)`` from ``t = 0``, ``omega = 2 pi frequency_hz`` (or
+  ``2 pi speed / wavelength``);
+- **travelling** (the default, ``speed`` given with ``wavelength`` or ``frequency_hz``): a
+  sinusoidal track
   ``u(s) = a sin(2 pi s / wavelength)`` for ``s >= 0`` and flat (0) before, ``s`` measured from
   where the *leading* axle stands at ``t = 0``, run over at ``speed`` ``v``. Axle i reaches the
   start of the wave ``tau_i = (x_i - x_1) / v`` later (:func:`coach_model.response.axle_delays`),
@@ -44,31 +46,31 @@ Accelerations come from the equations of motion, exactly:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, UndampedModes, modes_of
 from ..model.assembly import CoachModel
-from .time_response import (
-    TimeResponse,
-    _accelerations,
-    _build,
-    _check_model,
-    _check_outputs,
-    _check_positions,
-    _check_real,
-    _check_state,
-    _check_time,
-    _half_modes,
-    _mass_solve,
-    _phi_functions,
-    _real_form,
+from ..validation import check_bool, real_number
+from ._common import (
+    TWO_PI,
+    ModesArgument,
+    OutputsArgument,
+    accelerations,
+    check_model,
+    check_state,
+    check_time,
+    delays_and_speed,
+    half_modes,
+    mass_solve,
+    phi_functions,
+    real_form,
+    resolve_outputs,
+    select_modes,
 )
-from .track_input import axle_delays, check_speed
+from .time_response import TimeResponse, build_result
 
 __all__ = ["HarmonicResponse", "harmonic_response"]
 
@@ -83,33 +85,21 @@ class HarmonicResponse(TimeResponse):
 
     Attributes
     ----------
-    model : CoachModel
-        The model analysed.
-    time : ndarray, shape (n_time,)
-        Time [s].
-    displacement, velocity, acceleration : ndarray, shape (n_time, n_dof)
-        DOF displacements [m, rad], velocities [m/s, rad/s] and accelerations [m/s^2, rad/s^2],
-        in the order of ``model.dofs``.
-    positions : ndarray, shape (n_x,)
-        Positions along the body, from its leading end, where the body is reported [m].
-    body_displacement, body_acceleration : ndarray, shape (n_time, n_x)
-        The body's vertical displacement [m] and acceleration [m/s^2] at ``positions``.
-    seat_displacement, seat_acceleration : ndarray, shape (n_time,), or None
-        Seat + passenger bounce displacement [m] and acceleration [m/s^2]; None without seat.
-    track_displacement, track_velocity : ndarray, shape (n_time, 4)
-        The track profile under axles 1 to 4 [m] and its time derivative [m/s].
-    outputs : OutputSet or None
-        The named outputs asked for (see :mod:`coach_model.response.outputs`).
-    output_values : ndarray, shape (n_time, n_out), or None
-        Their values, in the outputs' units.
+    names, units, values
+        The named outputs, their units and time histories, shape (n_time, n_out) (see
+        :class:`TimeResponse`).
+    model, time, displacement, velocity, acceleration, track_displacement, track_velocity
+        As in :class:`TimeResponse`.
     amplitude : float
         Track amplitude ``a`` [m].
     frequency_hz : float
         Excitation frequency [Hz] (``speed / wavelength`` for a travelling wave).
     wavelength : float or None
-        Track wavelength [m]; None for the in-phase input.
+        Track wavelength ``speed / frequency_hz`` [m]; None when no speed was given.
     speed : float or None
-        Running speed [m/s]; None for the in-phase input.
+        Running speed [m/s]; None when not given (in phase only).
+    in_phase : bool
+        True when every axle's input starts at ``t = 0`` in phase.
     delays : ndarray, shape (4,)
         Time at which each axle's input starts [s] (zeros in phase).
     damped : bool
@@ -120,13 +110,14 @@ class HarmonicResponse(TimeResponse):
     frequency_hz: float
     wavelength: float | None
     speed: float | None
+    in_phase: bool
     delays: NDArray[np.float64]
     damped: bool
 
     @property
     def angular_frequency(self) -> float:
         """Excitation angular frequency ``omega`` [rad/s]."""
-        return 2.0 * math.pi * self.frequency_hz
+        return TWO_PI * self.frequency_hz
 
 
 def _uniform_step(t: NDArray[np.float64]) -> float | None:
@@ -224,7 +215,7 @@ def _superpose(lam: NDArray[np.complex128], eta0: NDArray[np.complex128],
         basis = _exponentials(np.append(lam, 1j * omega), t, first, stop,
                               np.append(np.full(lam.size, boundaries[j]), 0.0), step)
         gains = np.hstack([R * homogeneous[j], forced[j][:, None]])
-        np.matmul(basis.view(float), _real_form(gains), out=Y[first:stop])
+        np.matmul(basis.view(float), real_form(gains), out=Y[first:stop])
 
     for s_index, k in zip(*np.nonzero(resonant), strict=True):
         s = exponents[s_index]
@@ -234,7 +225,7 @@ def _superpose(lam: NDArray[np.complex128], eta0: NDArray[np.complex128],
                 continue
             first = np.searchsorted(t, start, side="left")
             tp = t[first:] - start
-            phi1, _ = _phi_functions((s - lam[k]) * tp)
+            phi1, _ = phi_functions((s - lam[k]) * tp)
             E = tp * np.exp(lam[k] * tp) * phi1 * c
             Y[first:] += np.outer(E.real, R[:, k].real) - np.outer(E.imag, R[:, k].imag)
     return Y
@@ -246,45 +237,37 @@ def _read_only(array: NDArray[np.float64]) -> NDArray[np.float64]:
     return array
 
 
-def _excitation(model: CoachModel, frequency_hz: object, wavelength: object, speed: object
-                ) -> tuple[float, float | None, float | None, NDArray[np.float64]]:
-    """Validate the input kind: (frequency [Hz], wavelength [m], speed [m/s], delays [s])."""
-    travelling = wavelength is not None or speed is not None
-    if frequency_hz is not None and travelling:
-        raise ParameterError(
-            "frequency_hz", frequency_hz,
-            "either frequency_hz (all axles in phase) or wavelength and speed (a travelling "
-            "wave), not both")
+def _excitation(model: CoachModel, frequency_hz: object, wavelength: object, speed: object,
+                in_phase: object
+                ) -> tuple[float, float | None, float | None, bool, NDArray[np.float64]]:
+    """(frequency [Hz], wavelength [m], speed [m/s], in_phase, delays [s]) of the input."""
+    if (frequency_hz is None) == (wavelength is None):
+        raise ParameterError("frequency_hz", frequency_hz,
+                             "exactly one of frequency_hz > 0 [Hz] and wavelength > 0 [m] "
+                             "(the wave's frequency is then speed / wavelength)")
+    v, phase, delays = delays_and_speed(model, speed, in_phase,
+                                        speed_required=wavelength is not None)
     if frequency_hz is not None:
-        f = _check_real(frequency_hz, "frequency_hz", positive=True, unit="Hz")
-        return f, None, None, np.zeros(4)
-    if not travelling:
-        raise ParameterError("frequency_hz", None,
-                             "frequency_hz > 0 [Hz] (all axles in phase), or wavelength > 0 [m] "
-                             "and speed > 0 [m/s] (a travelling wave)")
-    if wavelength is None:
-        raise ParameterError("wavelength", None,
-                             "a track wavelength > 0 [m] together with speed")
-    if speed is None:
-        raise ParameterError("speed", None, "a running speed > 0 [m/s] together with wavelength")
-    lw = _check_real(wavelength, "wavelength", positive=True, unit="m")
-    v = check_speed(speed)
-    return v / lw, lw, v, axle_delays(model, v)
+        f = real_number("frequency_hz", frequency_hz, unit="Hz", positive=True)
+        return f, (None if v is None else v / f), v, phase, delays
+    lw = real_number("wavelength", wavelength, unit="m", positive=True)
+    return v / lw, lw, v, phase, delays
 
 
 def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
                       frequency_hz: float | None = None, wavelength: float | None = None,
-                      speed: float | None = None, damped: bool = True,
+                      speed: float | None = None, in_phase: bool = False,
+                      outputs: OutputsArgument = None, damped: bool = True,
                       initial_displacement: ArrayLike | None = None,
                       initial_velocity: ArrayLike | None = None,
-                      positions: ArrayLike | None = None,
-                      outputs: str | Sequence[str] | None = None,
-                      modes: DampedModes | UndampedModes | None = None) -> HarmonicResponse:
+                      modes: ModesArgument = None) -> HarmonicResponse:
     """Transient response to harmonic track input, in closed form by modal superposition.
 
-    Give either ``frequency_hz`` (all axles in phase, ``u_i = a sin(omega t)``) or
-    ``wavelength`` and ``speed`` (a sinusoidal track starting under the leading axle at
-    ``t = 0``, each axle's input starting when it reaches the wave); see the module docstring.
+    The wave's frequency is ``frequency_hz``, or ``speed / wavelength``. The axle delays follow
+    the one rule of the response package: ``speed`` sets them (a sinusoidal track starting under
+    the leading axle at ``t = 0``, each axle's input starting when it reaches the wave) and
+    ``in_phase=True`` drops them (every axle ``u_i = a sin(omega t)`` from ``t = 0``, the
+    thesis's case; ``speed`` may then be left out). See the module docstring.
 
     Parameters
     ----------
@@ -296,25 +279,25 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
     amplitude : float
         Track amplitude ``a`` [m] (the thesis uses 0.02 m); finite.
     frequency_hz : float, optional
-        Excitation frequency, > 0 [Hz], for the in-phase input.
+        Excitation frequency, > 0 [Hz]. Give it or ``wavelength``, not both.
     wavelength : float, optional
-        Track wavelength, > 0 [m], for the travelling input (with ``speed``).
+        Track wavelength, > 0 [m] (needs ``speed``): the frequency is ``speed / wavelength``.
     speed : float, optional
-        Running speed, > 0 [m/s], for the travelling input (with ``wavelength``).
+        Running speed [m/s] (within the model's speed range). Required unless ``in_phase``
+        with ``frequency_hz``.
+    in_phase : bool, optional
+        All axles in phase from ``t = 0`` (no delays). Default False.
+    outputs : str, sequence of str, OutputSet or None, optional
+        Named outputs (see :mod:`coach_model.response.outputs`). Default None: the floor
+        acceleration over each bogie pivot and at the centre, and the seat's. The track
+        acceleration an output may need is ``-omega^2 u`` (the impulse in ``u''`` at ``tau_i``
+        of a travelling wave is not represented).
     damped : bool, optional
         True (default): the damped model, in complex modes. False: the undamped system (C and
         Cu set to zero), in real modes.
     initial_displacement, initial_velocity : array_like, shape (n_dof,), optional
         DOF displacements [m, rad] and velocities [m/s, rad/s] at ``t = 0``. Default rest.
-    positions : array_like, optional
-        Positions along the body, from its leading end, where the body displacement and
-        acceleration are reported, 0 <= x <= body_length [m]. Default: leading end, centre,
-        trailing end.
-    outputs : str or sequence of str, optional
-        Named outputs (see :mod:`coach_model.response.outputs`) to evaluate as well; the track
-        acceleration they may need is ``-omega^2 u`` (the impulse in ``u''`` at ``tau_i`` of a
-        travelling wave is not represented).
-    modes : DampedModes or UndampedModes, optional
+    modes : DampedModes, UndampedModes, a tuple of them, or None, optional
         ``damped_modes(model)`` (damped=True) or ``undamped_modes(model)`` (damped=False), if
         already computed.
 
@@ -325,9 +308,9 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
     Raises
     ------
     ParameterError
-        For a bad time vector, a non-finite amplitude, a frequency, wavelength or speed <= 0,
-        not exactly one input kind, bad initial conditions, positions off the body, unknown
-        outputs, or modes of the wrong kind or of another model.
+        For a bad time vector, a non-finite amplitude, a frequency or wavelength <= 0, a speed
+        out of range or missing, not exactly one of frequency and wavelength, bad initial
+        conditions, unknown outputs, or modes of the wrong kind or of another model.
 
     Examples
     --------
@@ -336,26 +319,23 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
     >>> model = build_model(presets.modern_coach())
     >>> t = np.linspace(0.0, 5.0, 5001)
     >>> r = harmonic_response(model, t, amplitude=0.02, wavelength=25.0, speed=50.0)
-    >>> r.frequency_hz, r.body_acceleration.shape
-    (2.0, (5001, 3))
+    >>> r.frequency_hz, r.values.shape
+    (2.0, (5001, 4))
     """
-    model = _check_model(model)
-    t = _check_time(time, nonnegative=True)
-    a = _check_real(amplitude, "amplitude", positive=False, unit="m")
-    f, lw, v, delays = _excitation(model, frequency_hz, wavelength, speed)
-    if not isinstance(damped, (bool, np.bool_)):
-        raise ParameterError("damped", damped, "True or False")
-    damped = bool(damped)
+    model = check_model(model)
+    t = check_time(time, nonnegative=True)
+    a = real_number("amplitude", amplitude, unit="m")
+    f, lw, v, phase_only, delays = _excitation(model, frequency_hz, wavelength, speed, in_phase)
+    damped = check_bool("damped", damped)
     n = model.n_dof
-    z0 = _check_state(initial_displacement, n, "initial_displacement")
-    v0 = _check_state(initial_velocity, n, "initial_velocity")
-    x, body_map = _check_positions(model, positions)
-    out_set = _check_outputs(model, outputs)
-    omega = 2.0 * math.pi * f
-    minv = _mass_solve(model, damped=damped)
+    z0 = check_state(initial_displacement, n, "initial_displacement")
+    v0 = check_state(initial_velocity, n, "initial_velocity")
+    out_set = resolve_outputs(model, outputs)
+    omega = TWO_PI * f
+    minv = mass_solve(model, damped=damped)
 
     if damped:
-        lam, right, left = _half_modes(modes_of(model, modes, damped=True))
+        lam, right, left = half_modes(select_modes(model, modes, damped=True))
         beta0 = left[:, n:] @ minv["Ku"]  # (m, 4)
         beta1 = left[:, n:] @ minv["Cu"]
         # a sin = a (e^{jwt} - e^{-jwt}) / 2j ; a w cos = a w (e^{jwt} + e^{-jwt}) / 2
@@ -364,7 +344,7 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
         eta0 = left @ np.concatenate([z0, v0])
         R = right
     else:
-        undamped = modes_of(model, modes, damped=False)
+        undamped = select_modes(model, modes, damped=False)
         w = np.asarray(undamped.angular_frequencies)
         phi = np.asarray(undamped.shapes)
         gamma = phi.T @ model.track_displacement_input  # (n, 4) modal force per metre
@@ -383,7 +363,7 @@ def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
     wave[off] = 0.0
     u = np.ascontiguousarray(wave.imag)
     ud = omega * wave.real
-    zdd = _accelerations(minv, q, u, ud)
-    return _build(HarmonicResponse, model, t, z, zd, zdd, u, ud, -omega**2 * u, x, body_map,
-                  out_set, amplitude=a, frequency_hz=f, wavelength=lw, speed=v,
-                  delays=_read_only(delays), damped=damped)
+    zdd = accelerations(minv, q, u, ud)
+    return build_result(HarmonicResponse, model, t, z, zd, zdd, u, ud, -omega**2 * u, out_set,
+                        amplitude=a, frequency_hz=f, wavelength=lw, speed=v,
+                        in_phase=phase_only, delays=_read_only(delays), damped=damped)

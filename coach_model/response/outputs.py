@@ -214,25 +214,31 @@ def output(model: CoachModel, name: str) -> Output:
     raise ParameterError("output", name, f"an output name: {_ALLOWED}")
 
 
-def output_set(model: CoachModel, names: str | Sequence[str]) -> OutputSet:
+def output_set(model: CoachModel, outputs: str | Sequence[str]) -> OutputSet:
     """Several outputs of ``model`` by name, stacked.
 
     Parameters
     ----------
     model : CoachModel
         The model.
-    names : str or sequence of str
-        Output names (see :func:`output`); at least one.
+    outputs : str or sequence of str
+        Output names (see :func:`output`); at least one, each once.
 
     Returns
     -------
     OutputSet
     """
-    if isinstance(names, str):
-        names = [names]
-    names = list(names)
+    if isinstance(outputs, str):
+        outputs = [outputs]
+    try:
+        names = list(outputs)
+    except TypeError:
+        raise ParameterError("outputs", outputs, "an output name or a sequence of them") from None
     if not names:
         raise ParameterError("outputs", names, "at least one output name")
+    repeated = sorted({name for name in names if names.count(name) > 1})
+    if repeated:
+        raise ParameterError("outputs", repeated[0], "each output name once")
     outs = tuple(output(model, name) for name in names)
     weights = np.stack([o.dof_weights for o in outs])
     track = np.stack([o.track_weights for o in outs])

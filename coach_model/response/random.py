@@ -59,29 +59,31 @@ Mean square
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
-import scipy.integrate
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, UndampedModes, modes_of
+from ..modal.modes import UndampedModes
 from ..model.assembly import CoachModel
 from ..track.spectra import TrackSpectrum, WhiteNoiseSpectrum
-from .frequency import (
-    _BLOCK,
-    PoleExpansion,
-    _powers,
-    as_output_set,
+from ._common import (
+    BLOCK,
+    TWO_PI,
+    ModesArgument,
+    OutputsArgument,
     check_frequencies,
-    state_expansion,
-    wheel_force_input,
+    check_model,
+    delays_and_speed,
+    derivative_powers,
+    resolve_outputs,
+    select_modes,
 )
+from .frequency import PoleExpansion, state_expansion, wheel_force_input
 from .outputs import OutputSet
-from .track_input import axle_delays, axle_phase_factors, check_speed
+from .result import ResponseResult
 
 __all__ = [
     "DEFAULT_FREQUENCY_RANGE_HZ",
@@ -89,8 +91,6 @@ __all__ = [
     "modal_damping_coupling",
     "random_response",
 ]
-
-TWO_PI = 2.0 * np.pi
 
 #: Default frequency band of the mean square for coloured spectra [Hz] (ride comfort).
 DEFAULT_FREQUENCY_RANGE_HZ = (0.1, 100.0)
@@ -110,31 +110,33 @@ _METHODS = ("exact", "modal")
 
 
 @dataclass(frozen=True, eq=False)
-class RandomResponse:
-    """Spectra and mean-square values of outputs under a random track (or force) input.
+class RandomResponse(ResponseResult):
+    """Spectra and r.m.s. values of outputs under a random track (or force) input.
 
     Attributes
     ----------
-    frequencies_hz : ndarray, shape (n_freq,)
-        Frequencies of ``psd`` [Hz], > 0, increasing.
     names : tuple of str
         Output names.
     units : tuple of str
-        Output units (of ``rms``); ``psd`` is in unit^2/(rad/s), ``mean_square`` in unit^2.
+        Output units (of ``values``, the r.m.s.); ``psd`` is in unit^2/(rad/s),
+        ``mean_square`` in unit^2.
+    values : ndarray, shape (n_out,)
+        Root mean square of each output [unit] (``inf`` for an output not finite under white
+        noise); ``result[name]`` is one of them, as a float.
+    frequencies_hz : ndarray, shape (n_freq,)
+        Frequencies of ``psd`` [Hz], > 0, increasing.
     psd : ndarray, shape (n_freq, n_out)
         One-sided output PSD per rad/s [unit^2/(rad/s)].
-    mean_square : ndarray, shape (n_out,)
-        Mean square [unit^2] (``inf`` for an output not finite under white noise).
     method : {"exact", "modal"}
         How it was computed (see the module docstring).
     speed : float
         Running speed [m/s].
     in_phase : bool
         True when the axle delays were dropped.
-    input : {"displacement", "force"}
+    input : {"track", "force"}
         A track profile spectrum, or independent white-noise wheel-rail forces.
     spectrum_name : str
-        The spectrum's name.
+        The spectrum's name (``coach_model.track.track_spectrum`` accepts it back).
     band_hz : tuple of float
         Frequency band of the mean square [Hz]: ``(0, inf)`` for white noise (exact residues).
     modal_coupling : float or None
@@ -144,10 +146,7 @@ class RandomResponse:
     """
 
     frequencies_hz: NDArray[np.float64] = field(repr=False)
-    names: tuple[str, ...]
-    units: tuple[str, ...]
     psd: NDArray[np.float64] = field(repr=False)
-    mean_square: NDArray[np.float64] = field(repr=False)
     method: str
     speed: float
     in_phase: bool
@@ -156,10 +155,17 @@ class RandomResponse:
     band_hz: tuple[float, float]
     modal_coupling: float | None
 
+    _plot_function: ClassVar[str] = "psd_plot"
+
     @property
     def rms(self) -> NDArray[np.float64]:
-        """Root mean square of each output [unit]."""
-        return np.sqrt(self.mean_square)
+        """Root mean square of each output, ``values`` [unit]."""
+        return self.values
+
+    @property
+    def mean_square(self) -> NDArray[np.float64]:
+        """Mean square of each output, ``values ** 2`` [unit^2]."""
+        return self.values**2
 
     @property
     def angular_frequencies(self) -> NDArray[np.float64]:
@@ -170,23 +176,6 @@ class RandomResponse:
     def psd_per_hz(self) -> NDArray[np.float64]:
         """One-sided output PSD per hertz, ``2 pi psd`` [unit^2/Hz]."""
         return TWO_PI * self.psd
-
-    def rms_of(self, name: str) -> float:
-        """The r.m.s. of one output.
-
-        Parameters
-        ----------
-        name : str
-            One of ``names``.
-
-        Returns
-        -------
-        float
-            Its r.m.s. [its unit].
-        """
-        if name not in self.names:
-            raise ParameterError("name", name, f"one of {', '.join(self.names)}")
-        return float(self.rms[self.names.index(name)])
 
 
 # --- the thesis's modal method ---------------------------------------------------------------
@@ -208,7 +197,7 @@ class _ModalSystem:
         """Modal FRFs ``h_r = 1 / (omega_r^2 - omega^2 + 2 j zeta_r omega_r omega)`` summed."""
         omega = np.asarray(omega, dtype=float)
         s = 1j * omega
-        powers = _powers(s, self.derivatives)
+        powers = derivative_powers(s, self.derivatives)
         stiffness = self.omega**2
         damping = 2.0 * self.zeta * self.omega
         in_u = self.in_u.astype(complex)
@@ -221,8 +210,8 @@ class _ModalSystem:
             result = np.empty((omega.size, n_out), dtype=complex)
             phase = np.ascontiguousarray(phase, dtype=complex)
             in_u_t, in_v_t = np.ascontiguousarray(in_u.T), np.ascontiguousarray(in_v.T)
-        for k in range(0, omega.size, _BLOCK):
-            block = slice(k, k + _BLOCK)
+        for k in range(0, omega.size, BLOCK):
+            block = slice(k, k + BLOCK)
             wb = omega[block, None]
             sb = s[block, None]
             h = 1.0 / ((stiffness - wb**2) + 1j * (damping * wb))
@@ -262,13 +251,13 @@ class _ModalSystem:
                              track=self.track, derivatives=self.derivatives)
 
 
-def modal_damping_coupling(model: CoachModel, modes: UndampedModes | None = None) -> float:
+def modal_damping_coupling(model: CoachModel, *, modes: ModesArgument = None) -> float:
     """How far the damping is from proportional, in the undamped modal basis.
 
     Parameters
     ----------
     model : CoachModel
-    modes : UndampedModes or None, optional
+    modes : UndampedModes, or a tuple holding it, or None, optional
         ``coach_model.undamped_modes(model)``, computed when None.
 
     Returns
@@ -277,7 +266,7 @@ def modal_damping_coupling(model: CoachModel, modes: UndampedModes | None = None
         ``max_{r != s} |D_rs| / sqrt(D_rr D_ss)`` with ``D = Phi^T C Phi`` [-]; 0 for
         proportional damping (``inf`` when an off-diagonal term couples an undamped mode).
     """
-    modes = modes_of(model, modes, damped=False)
+    modes = select_modes(check_model(model), modes, damped=False)
     return _coupling(modes.shapes.T @ model.C @ modes.shapes)
 
 
@@ -452,13 +441,12 @@ def _band_hz(spectrum: TrackSpectrum, speed: float, frequency_range_hz: object,
 
 # --- the public function -------------------------------------------------------------------------
 
-def random_response(model: CoachModel, spectrum: TrackSpectrum,
-                    outputs: str | Sequence[str] | OutputSet, *, speed: float,
-                    method: Method = "exact", in_phase: bool = False,
-                    frequencies_hz: ArrayLike | None = None,
+def random_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: float,
+                    outputs: OutputsArgument = None, in_phase: bool = False,
+                    method: Method = "exact", frequencies_hz: ArrayLike | None = None,
                     frequency_range_hz: tuple[float, float] = DEFAULT_FREQUENCY_RANGE_HZ,
                     wavelength_range: tuple[float, float] | None = None,
-                    modes: DampedModes | UndampedModes | None = None) -> RandomResponse:
+                    modes: ModesArgument = None) -> RandomResponse:
     """Output spectra and mean-square (r.m.s.) values of the coach on a random track.
 
     Parameters
@@ -468,17 +456,21 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
     spectrum : TrackSpectrum
         The track spectrum (:mod:`coach_model.track.spectra`): FRA class, German low / high
         interference, tabulated, or white noise of track displacement or of wheel-rail force.
-    outputs : str, sequence of str or OutputSet
-        Output names (see :mod:`coach_model.response.outputs`).
     speed : float
-        Running speed [m/s], > 0: converts the spatial spectrum to time and sets the axle delays.
+        Running speed [m/s] (within the model's speed range, see
+        :func:`coach_model.validation.check_speed`): converts the spatial spectrum to time and
+        sets the axle delays. Required, also with ``in_phase``.
+    outputs : str, sequence of str, OutputSet or None, optional
+        Output names (see :mod:`coach_model.response.outputs`). Default None: the floor
+        acceleration over each bogie pivot and at the centre, and the seat's.
+    in_phase : bool, optional
+        Drop the axle delays (all axles in phase, the thesis's case); the spectrum is still
+        converted at ``speed``. Default False. Ignored for a white-noise force (independent
+        forces).
     method : {"exact", "modal"}, optional
         ``"exact"`` (default): complex modes of the full system, exact for any damping;
         ``"modal"``: the thesis's uncoupled undamped-modal method, exact for proportional damping,
         approximate otherwise (see the module docstring and ``modal_coupling``).
-    in_phase : bool, optional
-        Drop the axle delays (all axles in phase, the thesis's case). Default False. Ignored for a
-        white-noise force (independent forces).
     frequencies_hz : array_like or None, optional
         Frequencies [Hz] (> 0, strictly increasing) of the output spectra; for a coloured spectrum
         also the quadrature grid of the mean square. Default None: an automatic grid over the
@@ -489,9 +481,9 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
     wavelength_range : (float, float) or None, optional
         (shortest, longest) wavelength [m] of the profile taken into account (coloured spectra);
         default None: the spectrum's ``wavelength_range`` (its stated validity).
-    modes : DampedModes or UndampedModes or None, optional
+    modes : DampedModes, UndampedModes, a tuple of them, or None, optional
         Precomputed ``damped_modes(model)`` (method "exact") or ``undamped_modes(model)``
-        (method "modal").
+        (method "modal"); a tuple of both serves either method.
 
     Returns
     -------
@@ -500,7 +492,7 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
     Raises
     ------
     ParameterError
-        For a speed <= 0 (``speed``), an unknown ``method``, a spectrum that is not a
+        For a speed out of range (``speed``), an unknown ``method``, a spectrum that is not a
         TrackSpectrum (``spectrum``), an unknown output or a position outside the body, bad
         frequencies, an empty band (``frequency_range_hz``), modes of another model, or a model
         with an undamped mode (``model``: its random response is unbounded).
@@ -511,11 +503,13 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
     >>> from coach_model.track.spectra import FRASpectrum
     >>> from coach_model.response.random import random_response
     >>> model = build_model(presets.modern_coach())
-    >>> r = random_response(model, FRASpectrum(4), ["body_acceleration@12.5"], speed=30.0)
+    >>> r = random_response(model, FRASpectrum(4), speed=30.0,
+    ...                     outputs=["body_acceleration@12.5"])
     >>> r.rms.shape
     (1,)
     """
-    v = check_speed(speed)
+    model = check_model(model)
+    v, in_phase, delays = delays_and_speed(model, speed, in_phase, speed_required=True)
     if method not in _METHODS:
         raise ParameterError("method", method, "'exact' (complex modes) or 'modal' (the "
                              "thesis's uncoupled undamped modes)")
@@ -523,20 +517,19 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
         raise ParameterError("spectrum", type(spectrum).__name__,
                              "a coach_model.track.spectra.TrackSpectrum (FRASpectrum, "
                              "GermanSpectrum, TabulatedSpectrum, WhiteNoiseSpectrum)")
-    if not isinstance(in_phase, bool):
-        raise ParameterError("in_phase", in_phase, "True or False")
-    out = as_output_set(model, outputs)
+    out = resolve_outputs(model, outputs)
     force = getattr(spectrum, "kind", "displacement") == "force"
     white = isinstance(spectrum, WhiteNoiseSpectrum)
 
     coupling: float | None = None
     if method == "exact":
-        damped = modes_of(model, modes, damped=True)  # type: ignore[arg-type]
+        damped = select_modes(model, modes, damped=True)
         expansion = state_expansion(model, out, damped, "force" if force else "track")
         evaluator = expansion.evaluate
         poles = expansion.poles
     else:
-        system, coupling = _modal_system(model, out, modes_of(model, modes, damped=False), force)
+        system, coupling = _modal_system(model, out, select_modes(model, modes, damped=False),
+                                         force)
         evaluator = system.evaluate
         expansion = None
         poles = np.concatenate(system.poles())
@@ -554,7 +547,8 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
     else:
         band = _band_hz(spectrum, v, frequency_range_hz, wavelength_range)
         grid_band = band
-    delays = np.zeros(4) if (in_phase or force) else axle_delays(model, v)
+    if force:
+        delays = np.zeros(4)
     xi = rho = None
     if frequencies_hz is None:
         omega, xi, rho = _quadrature_grid(poles, TWO_PI * grid_band[0], TWO_PI * grid_band[1],
@@ -571,8 +565,7 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
         H = evaluator(omega, None)
         psd = np.sum(np.abs(H) ** 2, axis=2) * s_input[:, None]
     else:
-        phase = (np.ones((omega.size, 4), dtype=complex) if not np.any(delays)
-                 else axle_phase_factors(model, omega, v))
+        phase = np.exp(-1j * np.outer(omega, delays))
         psd = np.abs(evaluator(omega, phase)) ** 2 * s_input[:, None]
 
     if white:
@@ -586,14 +579,19 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum,
         raise ParameterError("frequencies_hz", frequencies_hz,
                              "at least two frequencies for the mean-square quadrature")
     elif xi is not None:
-        mean_square = scipy.integrate.simpson(psd / rho[:, None], x=xi, axis=0)
-    else:
-        mean_square = scipy.integrate.simpson(psd, x=omega, axis=0)
+        from scipy.integrate import simpson  # lazy: scipy.integrate is slow to import
 
-    for array in (f, psd, mean_square):
+        mean_square = simpson(psd / rho[:, None], x=xi, axis=0)
+    else:
+        from scipy.integrate import simpson
+
+        mean_square = simpson(psd, x=omega, axis=0)
+
+    rms = np.sqrt(mean_square)
+    for array in (f, psd, rms):
         array.setflags(write=False)
-    return RandomResponse(frequencies_hz=f, names=out.names, units=out.units, psd=psd,
-                          mean_square=mean_square, method=method, speed=v, in_phase=in_phase,
-                          input="force" if force else "displacement",
+    return RandomResponse(names=out.names, units=out.units, values=rms, frequencies_hz=f,
+                          psd=psd, method=method, speed=v, in_phase=in_phase,
+                          input="force" if force else "track",
                           spectrum_name=str(getattr(spectrum, "name", type(spectrum).__name__)),
                           band_hz=(float(band[0]), float(band[1])), modal_coupling=coupling)

@@ -10,24 +10,21 @@ variance); each axle meets it ``(x_i - x_1) / v`` after the leading axle
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
+import numpy as np
 from numpy.typing import ArrayLike
 
-from ..modal.modes import DampedModes
 from ..model.assembly import CoachModel
 from ..track.realisation import ProfileRealisation, axle_inputs
+from ._common import ModesArgument, OutputsArgument, check_model, delays_and_speed
 from .time_response import TimeResponse, time_response
-from .track_input import check_speed
 
 __all__ = ["track_run_response"]
 
 
-def track_run_response(model: CoachModel, realisation: ProfileRealisation, *, speed: float,
-                       time: ArrayLike, start: float = 0.0,
-                       outputs: str | Sequence[str] | None = None,
-                       positions: ArrayLike | None = None,
-                       modes: DampedModes | None = None) -> TimeResponse:
+def track_run_response(model: CoachModel, realisation: ProfileRealisation, time: ArrayLike, *,
+                       speed: float, in_phase: bool = False, start: float = 0.0,
+                       outputs: OutputsArgument = None,
+                       modes: ModesArgument = None) -> TimeResponse:
     """Response of the coach, from rest, running at constant speed over a realised track.
 
     Parameters
@@ -36,18 +33,19 @@ def track_run_response(model: CoachModel, realisation: ProfileRealisation, *, sp
         The coach.
     realisation : ProfileRealisation
         The track profile (periodic with its ``length``).
-    speed : float
-        Running speed [m/s], > 0.
     time : array_like
         Uniform time grid [s], strictly increasing, at least 2 points; the leading axle stands
         at ``start + speed * time`` along the track.
+    speed : float
+        Running speed [m/s] (within the model's speed range).
+    in_phase : bool, optional
+        Every axle sees the profile under the leading axle (no delays). Default False.
     start : float, optional
         Track position of the leading axle at ``time = 0`` [m], default 0.
-    outputs : str or sequence of str, optional
-        Named outputs to evaluate (see :mod:`coach_model.response.outputs`).
-    positions : array_like, optional
-        Positions along the body where its displacement and acceleration are reported [m].
-    modes : DampedModes, optional
+    outputs : str, sequence of str, OutputSet or None, optional
+        Named outputs (see :mod:`coach_model.response.outputs`). Default None: the floor
+        acceleration over each bogie pivot and at the centre, and the seat's.
+    modes : DampedModes, or a tuple holding it, or None, optional
         Precomputed ``damped_modes(model)``.
 
     Returns
@@ -56,8 +54,11 @@ def track_run_response(model: CoachModel, realisation: ProfileRealisation, *, sp
         Starts from rest at ``time[0]``: discard the first seconds (a few times the slowest
         modal decay time, ``1 / (zeta omega)``) before taking statistics.
     """
-    v = check_speed(speed)
-    u, u_dot = axle_inputs(realisation, speed=v, axle_positions=model.axle_positions, time=time,
+    model = check_model(model)
+    v, phase_only, _ = delays_and_speed(model, speed, in_phase, speed_required=True)
+    positions = np.asarray(model.axle_positions, dtype=float)
+    if phase_only:
+        positions = np.full_like(positions, positions[0])
+    u, u_dot = axle_inputs(realisation, speed=v, axle_positions=positions, time=time,
                            start=start)
-    return time_response(model, time, u, u_dot, outputs=outputs, positions=positions,
-                         modes=modes)
+    return time_response(model, time, u, track_velocity=u_dot, outputs=outputs, modes=modes)
