@@ -171,3 +171,14 @@ def test_weighting_on_a_1000_point_grid_is_fast():
     for _ in range(50):
         wt.weighting("Wb", f)
     assert (time.perf_counter() - start) / 50 < 1e-3
+
+
+@pytest.mark.parametrize("fs", [200.0, 400.0, 1000.0])
+@pytest.mark.parametrize("name", ISO)
+def test_digital_phase_follows_the_analog_within_a_fraction_of_a_sample(name, fs):
+    import scipy.signal
+
+    f = np.geomspace(0.5, 0.1 * fs / 2.0, 100)
+    _, h_d = scipy.signal.sosfreqz(wt.weighting_filter(name, fs), worN=f, fs=fs)
+    time_difference = np.angle(h_d / wt.weighting(name, f)) / (2.0 * math.pi * f) * fs
+    assert np.max(np.abs(time_difference)) < 0.3  # [samples]

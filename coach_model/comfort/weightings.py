@@ -27,13 +27,14 @@ text could not be checked; it is kept only to reproduce such codes.
 
 Digital filters (numerical choice and its limit)
 ------------------------------------------------
-:func:`weighting_filter` returns one second-order section per analog stage. Each section has the
-analog stage's poles mapped exactly, ``z = exp(p / fs)`` (pole matching), and zeros chosen so that
-its magnitude matches the analog stage's: ``|B(e^{jwT})|^2`` is fitted in relative least squares
-to ``|H_a(j w)|^2 |A(e^{jwT})|^2`` on 400 log-spaced frequencies from 0.02 Hz to
-``min(0.8 fs/2, 160 Hz)``, the DC gain is exact, and the zeros are the minimum-phase spectral
-factor (a magnitude-matched design in the manner of M. Vicanek, *Matched second order digital
-filters*, 2016). The high-pass stage keeps its double zero at z = 1 exactly (no DC leaks through).
+:func:`weighting_filter` returns one second-order section per analog stage (and a delay).
+Each section has the analog stage's poles mapped exactly, ``z = exp(p / fs)`` (pole
+matching), and zeros chosen so that its magnitude matches the analog stage's:
+``|B(e^{jwT})|^2`` is fitted in relative least squares to ``|H_a(j w)|^2 |A(e^{jwT})|^2``
+on 400 log-spaced frequencies from 0.02 Hz to ``min(0.8 fs/2, 160 Hz)``, the DC gain is
+exact, and the zeros are the minimum-phase spectral factor (a magnitude-matched design in the
+manner of M. Vicanek, *Matched second order digital filters*, 2016). The high-pass stage
+keeps its double zero at z = 1 exactly (no DC leaks through).
 Unlike the bilinear transform, this does not compress the frequency axis, so the magnitude stays
 close to the analog curve up to a large fraction of the Nyquist frequency. Measured (tests) for
 Wb, Wc, Wd, Wk at fs = 200, 400 and 1000 Hz, relative magnitude error:
@@ -43,11 +44,14 @@ Wb, Wc, Wd, Wk at fs = 200, 400 and 1000 Hz, relative magnitude error:
 - <= 5 % from 0.1 Hz to min(0.8 fs/2, 160 Hz) (80 Hz, the top of ISO 8041-1's nominal
   0.5 to 80 Hz band, at 200 Hz sampling),
 
-all inside the ISO 8041-1 instrument tolerance (+12 % / -11 %). The phase is that of a
-minimum-phase filter of the same magnitude: it leads the analog phase by a nearly pure delay
-(below 1 sample at 200 Hz, below 2 samples at 1000 Hz), which leaves r.m.s., VDV and running
-r.m.s. unchanged. Sampling rates below ``2 f2 = 200 Hz`` are refused (``sampling_rate_hz``): the
-band-limiting corner must lie at or below the Nyquist frequency.
+all inside the ISO 8041-1 instrument tolerance (+12 % / -11 %). The sections are minimum
+phase and lead the analog phase by a nearly constant time (0.8, 1.0 and 1.1 samples at 200,
+400 and 1000 Hz); one whole-sample delay section is appended (the nearest whole number of
+samples), leaving a time difference below 0.3 sample from 0.5 Hz to 0.1 fs/2 (tested). R.m.s.,
+VDV and running r.m.s. do not depend on it.
+
+Sampling rates below ``2 f2 = 200 Hz`` are refused (``sampling_rate_hz``): the band-limiting
+corner must lie at or below the Nyquist frequency.
 
 scipy.signal is imported inside the functions that need it, never at module import time.
 """
@@ -297,6 +301,16 @@ def _design(name: str, fs: float) -> NDArray[np.float64]:
     top = min(0.8 * fs / 2.0, 1.6 * w.f2)
     grid = np.geomspace(0.02, top, 400)
     sos = np.array([_fit_section(b, a, kind, fs, grid) for b, a, kind in w.stages()])
+    # The minimum-phase sections lead the analog phase by a nearly constant time (about one
+    # sample); a whole-sample delay section takes the nearest whole number of samples back.
+    import scipy.signal  # lazily: `import coach_model` must not load scipy.signal
+
+    probe = np.geomspace(0.5, 0.1 * fs / 2.0, 20)
+    _, h_d = scipy.signal.sosfreqz(sos, worN=probe, fs=fs)
+    lead = float(np.median(np.angle(h_d / _analog(w, probe)) / (TWO_PI * probe) * fs))
+    delays = max(round(lead), 0)
+    if delays:
+        sos = np.vstack([sos] + [np.array([[0.0, 1.0, 0.0, 1.0, 0.0, 0.0]])] * delays)
     sos.flags.writeable = False
     return sos
 
@@ -315,7 +329,8 @@ def weighting_filter(name: str, sampling_rate_hz: float) -> NDArray[np.float64]:
     -------
     ndarray, shape (n_sections, 6)
         ``[b0, b1, b2, 1, a1, a2]`` per analog stage (pole-matched, magnitude-matched zeros;
-        accuracy in the module docstring). A fresh, writable copy.
+        accuracy in the module docstring), then the whole-sample delay section(s)
+        ``[0, 1, 0, 1, 0, 0]``. A fresh, writable copy.
 
     Raises
     ------
