@@ -129,8 +129,9 @@ class CoachParameters:
         contact. With rigid contact (``contact_stiffness=None``) there is no wheel-rail damper:
         leave it out or give ``None`` (``0`` is accepted and stored as ``None``); any other value
         is refused rather than silently ignored, since it says the user expects a damper the
-        model does not have. ``replace(contact_stiffness=None)`` on a coach with a contact
-        damper therefore needs ``contact_damping=None`` too.
+        model does not have. :meth:`replace` with ``contact_stiffness=None`` and no
+        ``contact_damping`` drops the damper with the spring; with an explicit damping value it
+        is refused like any other.
     seat_mass : float
         Mass of the seat + passenger oscillator [kg]. > 0.
     seat_stiffness : float

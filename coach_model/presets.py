@@ -72,8 +72,7 @@ def modern_coach(**changes: Any) -> CoachParameters:
     **changes
         Parameters to override, keyed and in units as :class:`CoachParameters`. Rigid contact,
         ``contact_stiffness=None``, without a ``contact_damping`` of its own drops the preset's
-        wheel-rail damper (rigid contact has none). :meth:`CoachParameters.replace` does not do
-        this: there the damper was the caller's, and leaving it would be refused.
+        wheel-rail damper (rigid contact has none), as :meth:`CoachParameters.replace` does.
 
     Returns
     -------

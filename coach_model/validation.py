@@ -50,11 +50,12 @@ def _is_bool(value: object) -> bool:
     return isinstance(value, _BOOL)
 
 
-def _range_text(*, positive: bool, minimum: float | None, maximum: float | None) -> str:
-    """``' > 0'``, ``' >= a'``, ``' <= b'``, ``' from a to b inclusive'`` (or empty)."""
+def _range_text(key: str, *, positive: bool, minimum: float | None,
+                maximum: float | None) -> str:
+    """``' > 0'``, ``' >= a'``, ``' <= b'``, ``', a <= key <= b'`` (or empty)."""
     inclusive_lower = minimum is not None and (not positive or minimum > 0.0)
     if inclusive_lower and maximum is not None:
-        return f" from {minimum:g} to {maximum:g} inclusive"
+        return f", {minimum:g} <= {key} <= {maximum:g}"
     lower = f">= {minimum:g}" if inclusive_lower else ("> 0" if positive else None)
     parts = [part for part in (lower, None if maximum is None else f"<= {maximum:g}") if part]
     return (" " + " and ".join(parts)) if parts else ""
@@ -100,7 +101,8 @@ def real_number(key: str, value: object, *, unit: str, positive: bool = False,
     0.5
     """
     allowed = (f"a finite real number"
-               f"{_range_text(positive=positive, minimum=minimum, maximum=maximum)} [{unit}]")
+               f"{_range_text(key, positive=positive, minimum=minimum, maximum=maximum)} "
+               f"[{unit}]")
     if _is_bool(value) or not isinstance(value, _REAL):
         raise ParameterError(key, value, allowed)
     try:
@@ -150,7 +152,7 @@ def check_int(key: str, value: object, *, minimum: int | None = None,
     7
     """
     if minimum is not None and maximum is not None:
-        allowed = f"an integer from {minimum} to {maximum} inclusive"
+        allowed = f"an integer, {minimum} <= {key} <= {maximum}"
     elif minimum is not None:
         allowed = f"an integer >= {minimum}"
     elif maximum is not None:
@@ -223,7 +225,7 @@ def check_speed(speed: object, *, name: str = "speed") -> float:
     >>> check_speed(44.4)
     44.4
     """
-    allowed = (f"a running speed from {MIN_SPEED:g} to {MAX_SPEED:g} m/s inclusive "
+    allowed = (f"a running speed {MIN_SPEED:g} <= {name} <= {MAX_SPEED:g} m/s "
                f"({3.6 * MIN_SPEED:g} to {3.6 * MAX_SPEED:g} km/h), the range the model is "
                "valid for")
     if _is_bool(speed) or not isinstance(speed, _REAL):

@@ -177,13 +177,13 @@ def test_bad_option_values_name_the_option(capsys, params_file, argv, option):
 def test_bad_speed_gives_the_range(capsys, params_file):
     status, out, err = run(capsys, ["ride", params_file, "--speed", "1e-4"])
     assert_one_line_error(status, out, err)
-    assert "1 to 150 m/s" in err
+    assert "1 <= --speed <= 150 m/s" in err
 
 
 def test_bad_elements_gives_the_range(capsys, params_file):
     status, out, err = run(capsys, ["modes", params_file, "--elements", "501"])
     assert_one_line_error(status, out, err)
-    assert "1 to 500" in err
+    assert "1 <= --elements <= 500" in err
 
 
 def test_bad_track_lists_the_allowed_names(capsys, params_file):

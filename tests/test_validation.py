@@ -74,7 +74,7 @@ def test_bounds_are_inclusive():
     for bad in (-1e-12, 1.0 + 1e-12, math.nan):
         error = assert_refused(lambda b=bad: real_number("r", b, unit="-", minimum=0.0,
                                                           maximum=1.0), "r", bad)
-        assert "0" in error.allowed and "1" in error.allowed and "inclusive" in error.allowed
+        assert "0 <= r <= 1" in error.allowed
 
 
 def test_one_sided_bounds():
@@ -116,7 +116,7 @@ def test_check_int_accepts_integers_in_range_as_plain_int(value):
 def test_check_int_refuses_others(value):
     error = assert_refused(lambda: check_int("n_elements", value, minimum=1, maximum=500),
                            "n_elements", value)
-    assert "1" in error.allowed and "500" in error.allowed
+    assert "1 <= n_elements <= 500" in error.allowed
 
 
 def test_check_int_without_bounds_and_with_one():
@@ -156,7 +156,7 @@ def test_check_speed_accepts_the_range(speed):
                                    math.nan, -math.inf, 10**400])
 def test_check_speed_refuses_outside_the_range_and_gives_it(speed):
     error = assert_refused(lambda: check_speed(speed), "speed", speed)
-    assert "1 to 150 m/s" in error.allowed
+    assert "1 <= speed <= 150 m/s" in error.allowed
     assert "3.6 to 540 km/h" in error.allowed
 
 
@@ -166,7 +166,8 @@ def test_check_speed_refuses_non_numbers(speed):
 
 
 def test_check_speed_names_the_argument_it_is_given():
-    assert_refused(lambda: check_speed(1e-4, name="--speed"), "--speed", 1e-4)
+    error = assert_refused(lambda: check_speed(1e-4, name="--speed"), "--speed", 1e-4)
+    assert "1 <= --speed <= 150 m/s" in error.allowed
     assert_refused(lambda: check_speed(200.0, name="v"), "v", 200.0)
 
 
