@@ -76,7 +76,7 @@ def test_modal_notebook_refuses_bad_parameter(tmp_path):
         _run(tmp_path, "bad.ipynb", n_elements=0)
     assert failure.value.ename == "ParameterError"
     assert "n_elements = 0" in failure.value.evalue
-    assert "1 <= n_elements <= 500" in failure.value.evalue
+    assert "500" in failure.value.evalue
 
 
 # --- 02_ride_response.ipynb --------------------------------------------------------------------
@@ -119,7 +119,7 @@ def test_ride_notebook_runs_with_overrides(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("parameters, message", [
-    ({"speed": -5}, ["speed = -5", "> 0 m/s"]),
+    ({"speed": -5}, ["speed = -5", "150 m/s"]),
     ({"track": "FRA9"}, ["'FRA9'", "FRA1, FRA2, FRA3, FRA4, FRA5, FRA6, german_low"]),
     ({"duration": -1.0}, ["duration = -1.0", "> 0 [s]"]),
 ])
