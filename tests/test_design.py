@@ -62,3 +62,21 @@ def test_custom_minimum(beam_modes, minimum, passed):
 def test_check_at_the_boundary():
     assert BendingCheck(frequency_hz=10.0, minimum_hz=10.0).passed is True
     assert BendingCheck(frequency_hz=9.999, minimum_hz=10.0).passed is False
+
+
+@pytest.mark.parametrize("n_elements", [1, 2, 3])
+def test_unresolved_first_bending_is_not_judged(preset, n_elements):
+    """Fewer than 4 elements (two per half-wave, two half-waves) do not resolve the first
+    bending: the check says so instead of passing (1 element: 19 % above the closed form)."""
+    check = check_first_bending(undamped_modes(build_model(preset, n_elements=n_elements)))
+    assert check.resolved is False
+    assert check.passed is None
+    assert "NOT JUDGED" in str(check) and "PASS" not in str(check)
+    damped = check_first_bending(damped_modes(build_model(preset, n_elements=n_elements)))
+    assert damped.passed is None
+
+
+def test_resolved_first_bending_is_judged(preset):
+    check = check_first_bending(undamped_modes(build_model(preset, n_elements=4)))
+    assert check.resolved is True
+    assert check.passed is True

@@ -146,19 +146,24 @@ def test_soft_suspension_leaves_a_free_free_beam(soft_suspension):
     assert modes.first_bending_frequency_hz == pytest.approx(exact[0], rel=1e-3)
 
 
-def _ordinal(n: int) -> str:
-    words = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth")
-    if n <= len(words):
-        return words[n - 1]
-    suffix = "th" if 10 <= n % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
-    return f"{n}{suffix}"
+#: English ordinals written out by hand (the oracle for the package's generator).
+ORDINAL_WORDS = (
+    "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+    "tenth", "eleventh", "twelfth", "thirteenth", "fourteenth", "fifteenth", "sixteenth",
+    "seventeenth", "eighteenth", "nineteenth", "twentieth", "twenty-first", "twenty-second",
+    "twenty-third", "twenty-fourth", "twenty-fifth")
 
 
 def test_free_free_bending_modes_are_numbered_in_order(soft_suspension):
-    """The n-th bending mode by frequency has n + 1 nodes and is called the n-th, in English."""
+    """The n-th bending mode by frequency has n + 1 nodes and is called the n-th, in words; the
+    30-element mesh resolves orders up to 14 (two elements per half-wave, n + 1 half-waves), the
+    higher ones say they are under-resolved."""
     modes = undamped_modes(build_model(soft_suspension, n_elements=30, seat=False))
     names = [modes.labels[i] for i in bending(modes)][:25]
-    assert names == [f"{_ordinal(n)} body bending" for n in range(1, 26)]
+    assert names == [f"{word} body bending" + ("" if n <= 14 else " (under-resolved)")
+                     for n, word in enumerate(ORDINAL_WORDS, 1)]
+    np.testing.assert_array_equal(modes.resolved[bending(modes)][:25],
+                                  np.arange(1, 26) <= 14)
 
 
 def test_supports_at_the_nodes_leave_the_first_bending_uncoupled(preset):

@@ -7,31 +7,196 @@ DOF group: body, bogies, axles, seat). Then:
   bounce, rigid pitch (about the body centre) and a flexible rest. The largest of the three names
   the mode; a flexible mode is the n-th bending mode where n + 1 is the number of nodes (sign
   changes along the body) of its flexible part, so a free-free-like first bending has 2 nodes,
-  the second 3.
+  the second 3. A flexible part with fewer than 2 nodes is no bending mode: unclassified.
 - bogies: bounce or pitch by which carries more energy; "in phase" / "out of phase" by the sign
   of the two bogies' motions, or "leading" / "trailing" when one bogie holds more than 90 % of it.
 - axles: "axle hop" with the sign pattern of the four axles (``0`` below 10 % of the largest).
 - seat: "seat bounce".
+
+Rules that make every name unique and honest:
+
+- Ordinals are English words for every order: "first", "second", ..., "twenty-first", ...,
+  "one hundred twelfth" (:func:`ordinal`).
+- A name goes to one mode only: of several modes that qualify for it, the lowest in frequency
+  keeps it (the conservative choice for the first-bending design check); the others are
+  ``"<group> mode (unclassified, k)"``, k = 1, 2, ... counting the unclassified modes of that
+  group in ascending frequency.
+- Resolution by the mesh. Free-free bending of order n has n + 1 nodes and about n + 1
+  half-waves; the two-node Hermite elements with consistent mass give every free-free bending
+  frequency within 0.4 % of the closed form when there are at least two elements per half-wave,
+  i.e. ``n_elements >= 2 (n + 1)`` (:func:`elements_needed`), and fail fast below one (20 % with
+  one element for the first bending). A bending mode counts as *resolved* when its order meets
+  that bound and its frequency lies below the cutoff :func:`resolution_cutoff`, the closed-form
+  frequency of the first bending order the mesh does not resolve; any other body mode when its
+  frequency lies below ``CUTOFF_MARGIN`` (half) of the cutoff (a coupled mode near a body wave
+  the mesh does not resolve is not resolved either, whatever its shape: the rigid bounce of a
+  one-element body just below its first bending is 9 % off). The modes of the bogies, axles and
+  seat are judged like the latter when the body holds more than ``BODY_SHARE_JUDGED`` (1 %) of
+  their kinetic energy, and count as resolved otherwise. The lumped (rigid) body is exact in its
+  own model: every mode of it is resolved. Checked over EI = 1e3 .. 1e12 N m^2 and 1 .. 40
+  elements: every resolved mode is within 1 % of the same mode on a 4 times finer mesh. A mode
+  that is not resolved keeps its name with the suffix ``" (under-resolved)"``, e.g.
+  ``"third body bending (under-resolved)"``.
 """
 
 from __future__ import annotations
 
-import functools
+import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..model.assembly import CoachModel
-from ..model.elements import beam_interpolation_matrix
+from ..model.elements import hermite_shape_functions
 from ..model.rigid import rigid_point_vectors
 
-__all__ = ["ENERGY_GROUPS", "energy_fractions", "mode_labels"]
+__all__ = [
+    "BODY_SHARE_JUDGED",
+    "CUTOFF_MARGIN",
+    "ENERGY_GROUPS",
+    "UNRESOLVED_SUFFIX",
+    "ModeClassification",
+    "classify_modes",
+    "elements_needed",
+    "energy_fractions",
+    "mode_labels",
+    "ordinal",
+    "resolution_cutoff",
+    "resolved_bending_order",
+]
 
 #: The DOF groups kinetic energy is split into, in this order.
 ENERGY_GROUPS = ("body", "bogies", "axles", "seat")
 
-_ORDINALS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth")
-_SHAPE_SAMPLES = 201
+#: Appended to the name of a mode the body's mesh does not resolve.
+UNRESOLVED_SUFFIX = " (under-resolved)"
+
+#: Share of kinetic energy in the body above which a bogie, axle or seat mode is judged by the
+#: mesh's resolution cutoff [-].
+BODY_SHARE_JUDGED = 0.01
+
+#: Fraction of the cutoff below which a mode other than a resolved bending mode counts as
+#: resolved [-].
+CUTOFF_MARGIN = 0.5
+
+_GROUP_NOUNS = {"body": "body", "bogies": "bogie", "axles": "axle", "seat": "seat"}
+#: Minimum number of samples of the body's shape (coarse meshes); fine meshes get
+#: ``_SAMPLES_PER_ELEMENT`` per element, enough to count the nodes of every resolved mode.
+_MIN_SHAPE_SAMPLES = 200
+_SAMPLES_PER_ELEMENT = 4
+
+_ONES = ("", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+         "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+         "eighteen", "nineteen")
+_TENS = ("", "", "twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety")
+_IRREGULAR = {"one": "first", "two": "second", "three": "third", "five": "fifth",
+              "eight": "eighth", "nine": "ninth", "twelve": "twelfth"}
+
+
+def _cardinal(n: int) -> str:
+    if n < 20:
+        return _ONES[n]
+    if n < 100:
+        return _TENS[n // 10] + (f"-{_ONES[n % 10]}" if n % 10 else "")
+    for size, word in ((10**9, "billion"), (10**6, "million"), (1000, "thousand"),
+                       (100, "hundred")):
+        if n >= size:
+            rest = n % size
+            return f"{_cardinal(n // size)} {word}" + (f" {_cardinal(rest)}" if rest else "")
+    raise AssertionError(n)  # pragma: no cover
+
+
+def ordinal(n: int) -> str:
+    """The English ordinal of ``n`` in words, one style for every order.
+
+    Parameters
+    ----------
+    n : int
+        A positive integer [-].
+
+    Returns
+    -------
+    str
+        E.g. ``"first"``, ``"ninth"``, ``"twentieth"``, ``"twenty-first"``,
+        ``"one hundred twelfth"``.
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        from ..errors import ParameterError
+
+        raise ParameterError("n", n, "a positive integer")
+    words = _cardinal(int(n))
+    head, sep, last = words.rpartition(" ")
+    head2, sep2, last = last.rpartition("-")
+    if last in _IRREGULAR:
+        last = _IRREGULAR[last]
+    elif last.endswith("y"):
+        last = last[:-1] + "ieth"
+    else:
+        last += "th"
+    return head + sep + head2 + sep2 + last
+
+
+def elements_needed(order: int) -> int:
+    """Fewest beam elements that resolve the body bending mode of an order.
+
+    Two elements per half-wave, the n-th free-free bending mode having about n + 1 half-waves.
+
+    Parameters
+    ----------
+    order : int
+        Bending order n >= 1 [-].
+
+    Returns
+    -------
+    int
+        ``2 (n + 1)`` [-].
+    """
+    return 2 * (int(order) + 1)
+
+
+def resolved_bending_order(n_elements: int) -> int:
+    """Highest body bending order a mesh resolves (0: none).
+
+    Parameters
+    ----------
+    n_elements : int
+        Number of beam elements [-].
+
+    Returns
+    -------
+    int
+        The largest n with ``n_elements >= 2 (n + 1)``, or 0 [-].
+    """
+    return max(int(n_elements) // 2 - 1, 0)
+
+
+def resolution_cutoff(model: CoachModel) -> float:
+    """Angular frequency above which the model's body mesh resolves no mode [rad/s].
+
+    The closed-form frequency of the first bending order the mesh does not resolve, for a
+    bending wave of wavenumber ``beta = (n + 1/2) pi / L`` (the free-free roots' asymptote;
+    4.712 against 4.730 for n = 1) with rotary inertia and axial force:
+    ``omega^2 = (EI beta^4 + P beta^2) / (m + rho_I beta^2)``.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model (a lumped body resolves everything: ``inf``).
+
+    Returns
+    -------
+    float
+        The cutoff [rad/s].
+    """
+    if model.body == "lumped":
+        return math.inf
+    p = model.params
+    n = resolved_bending_order(model.n_elements) + 1
+    beta = (n + 0.5) * math.pi / p.body_length
+    stiffness = p.body_bending_stiffness * beta**4 + p.axial_force * beta**2
+    inertia = p.body_mass_per_length + p.body_section_rotary_inertia * beta**2
+    return math.sqrt(max(stiffness, 0.0) / inertia)
 
 
 def _group_indices(model: CoachModel) -> dict[str, NDArray[np.intp]]:
@@ -48,12 +213,12 @@ def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np
     model : CoachModel
         The model the shapes belong to.
     shapes : ndarray, shape (n_dof, n_modes)
-        Mode shapes as columns (real, or complex displacement parts).
+        Mode shapes as columns (real, or complex displacement parts) [DOF units].
 
     Returns
     -------
     dict of str to ndarray, shape (n_modes,)
-        Fractions in [0, 1] summing to 1 per mode, keyed by ``ENERGY_GROUPS``.
+        Fractions in [0, 1] summing to 1 per mode, keyed by ``ENERGY_GROUPS`` [-].
     """
     # M has no coupling between the groups, so the energy splits exactly by rows.
     density = np.real(shapes.conj() * (model.M @ shapes))
@@ -62,66 +227,74 @@ def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np
             for name, idx in _group_indices(model).items()}
 
 
-@functools.lru_cache(maxsize=64)
-def _body_geometry(body: str, n_elements: int | None, length: float):
-    """Rigid basis (bounce, pitch about the centre) and shape samples of the body's DOFs."""
-    x = np.linspace(0.0, length, _SHAPE_SAMPLES)
-    if body == "lumped":
-        basis = np.eye(2)
-        samples = rigid_point_vectors(x - 0.5 * length)
-    else:
-        assert n_elements is not None
-        nodes = np.linspace(0.0, length, n_elements + 1)
-        basis = np.zeros((2 * (n_elements + 1), 2))
-        basis[0::2, 0] = 1.0
-        basis[0::2, 1] = nodes - 0.5 * length
-        basis[1::2, 1] = 1.0
-        samples = beam_interpolation_matrix(x, length=length, n_elements=n_elements)
-    return basis, samples
+def _rigid_basis(model: CoachModel) -> NDArray[np.float64]:
+    """Rigid bounce and pitch about the centre in the body's DOFs, as two columns."""
+    if model.body == "lumped":
+        return np.eye(2)
+    L = model.params.body_length
+    nodes = np.linspace(0.0, L, model.n_elements + 1)
+    basis = np.zeros((2 * (model.n_elements + 1), 2))
+    basis[0::2, 0] = 1.0
+    basis[0::2, 1] = nodes - 0.5 * L
+    basis[1::2, 1] = 1.0
+    return basis
 
 
-def _ordinal(n: int) -> str:
-    """'first' ... 'eighth', then '9th', '21st', '22nd', '23rd', '111th'."""
-    if n <= len(_ORDINALS):
-        return _ORDINALS[n - 1]
-    suffix = "th" if 11 <= n % 100 <= 13 else {1: "st", 2: "nd", 3: "rd"}.get(n % 10, "th")
-    return f"{n}{suffix}"
+def _body_samples(model: CoachModel, body: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The body's displacement along its length, columns of ``body`` (body DOFs) sampled.
+
+    Uniform samples, ``k`` per element (element by element through the Hermite shape functions,
+    O(n_dof) per mode, no dense interpolation matrix), the trailing end included.
+    """
+    L = model.params.body_length
+    if model.body == "lumped":
+        x = np.linspace(0.0, L, _MIN_SHAPE_SAMPLES + 1)
+        return rigid_point_vectors(x - 0.5 * L) @ body
+    n = model.n_elements
+    k = max(_SAMPLES_PER_ELEMENT, -(-_MIN_SHAPE_SAMPLES // n))
+    H = hermite_shape_functions(np.arange(k) / k, L / n)  # (k, 4)
+    w, theta = body[0::2], body[1::2]
+    # (k, n, modes): sample j of element e
+    inner = (H[:, 0, None, None] * w[None, :-1] + H[:, 1, None, None] * theta[None, :-1]
+             + H[:, 2, None, None] * w[None, 1:] + H[:, 3, None, None] * theta[None, 1:])
+    samples = inner.transpose(1, 0, 2).reshape(n * k, body.shape[1])
+    return np.vstack([samples, w[-1:]])
 
 
 def _count_nodes(w: NDArray[np.float64]) -> NDArray[np.intp]:
     """Sign changes along axis 0 of each column, ignoring near-zero samples."""
     out = np.empty(w.shape[1], dtype=np.intp)
+    scale = 1e-3 * np.max(np.abs(w), axis=0)
     for m in range(w.shape[1]):
         col = w[:, m]
-        signs = np.sign(col[np.abs(col) > 1e-3 * np.max(np.abs(col))])
+        signs = np.sign(col[np.abs(col) > scale[m]])
         out[m] = np.count_nonzero(signs[1:] != signs[:-1])
     return out
 
 
-def _body_labels(model: CoachModel, phi: NDArray[np.float64]) -> list[str]:
-    """Names of body-dominated modes, ``phi`` holding their shapes as columns."""
+def _body_kinds(model: CoachModel, phi: NDArray[np.float64]):
+    """Kind ("bounce", "pitch", "bending", "") and bending order of body-dominated modes."""
     idx = model.body_dofs
-    Mb = model.M[np.ix_(idx, idx)]
-    R, samples = _body_geometry(model.body, model.n_elements, model.params.body_length)
-    phi_b = phi[idx]
-    gram = R.T @ Mb @ R
-    coeff = np.linalg.solve(gram, R.T @ Mb @ phi_b)
+    nb = idx.size
+    Mb = model.M[:nb, :nb]  # the body's DOFs come first
+    R = _rigid_basis(model)
+    phi_b = phi[:nb]
+    M_phi = Mb @ phi_b
+    MR = Mb @ R
+    gram = R.T @ MR
+    coeff = np.linalg.solve(gram, R.T @ M_phi)
     # Energies in the M-orthogonal split: bounce, pitch (decoupled by the Gram matrix), rest.
     flexible = phi_b - R @ coeff
     e_bounce = coeff[0] ** 2 * gram[0, 0]
     e_pitch = coeff[1] ** 2 * gram[1, 1]
-    e_flex = np.einsum("im,im->m", flexible, Mb @ flexible)
+    e_flex = np.einsum("im,im->m", flexible, M_phi - MR @ coeff)
     bending = e_flex > np.maximum(e_bounce, e_pitch)
-    orders = np.ones(phi.shape[1], dtype=np.intp)
+    orders = np.zeros(phi.shape[1], dtype=np.intp)
     if np.any(bending):
-        orders[bending] = np.maximum(_count_nodes(samples @ flexible[:, bending]) - 1, 1)
-    labels = []
-    for m in range(phi.shape[1]):
-        if bending[m]:
-            labels.append(f"{_ordinal(int(orders[m]))} body bending")
-        else:
-            labels.append("body bounce" if e_bounce[m] >= e_pitch[m] else "body pitch")
-    return labels
+        orders[bending] = _count_nodes(_body_samples(model, flexible[:, bending])) - 1
+    kinds = np.where(bending, np.where(orders >= 1, "bending", ""),
+                     np.where(e_bounce >= e_pitch, "bounce", "pitch"))
+    return kinds, np.where(bending & (orders >= 1), orders, 0)
 
 
 def _bogie_label(model: CoachModel, phi: NDArray[np.float64]) -> str:
@@ -152,36 +325,144 @@ def _axle_label(model: CoachModel, phi: NDArray[np.float64]) -> str:
     return f"axle hop ({' '.join(signs)})"
 
 
-def mode_labels(model: CoachModel, shapes: NDArray[np.float64]) -> tuple[str, ...]:
-    """A readable name for each (real) mode shape.
+@dataclass(frozen=True, eq=False)
+class ModeClassification:
+    """Names of a set of real modes and what they rest on.
+
+    Attributes
+    ----------
+    labels : tuple of str
+        One unique name per mode (see the module docstring).
+    groups : tuple of str
+        The part holding most of each mode's kinetic energy, one of ``ENERGY_GROUPS``.
+    bending_orders : ndarray of int, shape (n_modes,)
+        n for the mode named the n-th body bending, 0 for every other mode [-].
+    resolved : ndarray of bool, shape (n_modes,)
+        Whether the body's mesh resolves the mode (see the module docstring).
+    cutoff : float
+        The mesh's resolution cutoff :func:`resolution_cutoff` [rad/s].
+    """
+
+    labels: tuple[str, ...]
+    groups: tuple[str, ...]
+    bending_orders: NDArray[np.intp]
+    resolved: NDArray[np.bool_]
+    cutoff: float
+
+    def index_of_bending(self, order: int) -> int | None:
+        """Index of the mode named the body bending of ``order``, or None.
+
+        Parameters
+        ----------
+        order : int
+            Bending order n >= 1 [-].
+
+        Returns
+        -------
+        int or None
+            Index into the modes [-].
+        """
+        found = np.flatnonzero(self.bending_orders == order)
+        return int(found[0]) if found.size else None
+
+
+def classify_modes(model: CoachModel, shapes: NDArray[np.float64],
+                   angular_frequencies: NDArray[np.float64] | None = None
+                   ) -> ModeClassification:
+    """Unique names of real modes, the bending orders and whether the mesh resolves each.
 
     Parameters
     ----------
     model : CoachModel
         The model the shapes belong to.
     shapes : ndarray, shape (n_dof, n_modes)
-        Real mode shapes as columns.
+        Real mode shapes as columns [DOF units].
+    angular_frequencies : ndarray, shape (n_modes,), optional
+        Their natural angular frequencies [rad/s]; default the Rayleigh quotients
+        ``phi^T K phi / phi^T M phi`` (exact for eigenvectors).
+
+    Returns
+    -------
+    ModeClassification
+    """
+    shapes = np.asarray(shapes, dtype=float)
+    n_modes = shapes.shape[1]
+    if angular_frequencies is None:
+        quotient = (np.einsum("im,im->m", shapes, model.K @ shapes)
+                    / np.einsum("im,im->m", shapes, model.M @ shapes))
+        omega = np.sqrt(np.maximum(quotient, 0.0))
+    else:
+        omega = np.asarray(angular_frequencies, dtype=float)
+    fractions = energy_fractions(model, shapes)
+    dominant = np.argmax(np.stack([fractions[k] for k in ENERGY_GROUPS]), axis=0)
+    groups = tuple(ENERGY_GROUPS[g] for g in dominant)
+
+    base = [""] * n_modes
+    orders = np.zeros(n_modes, dtype=np.intp)
+    body = np.flatnonzero(dominant == 0)
+    if body.size:
+        kinds, body_orders = _body_kinds(model, shapes[:, body])
+        for m, kind, n in zip(body, kinds, body_orders, strict=True):
+            if kind == "bending":
+                base[m] = f"{ordinal(int(n))} body bending"
+                orders[m] = n
+            elif kind:
+                base[m] = f"body {kind}"
+    for m in range(n_modes):
+        if groups[m] == "bogies":
+            base[m] = _bogie_label(model, shapes[:, m])
+        elif groups[m] == "axles":
+            base[m] = _axle_label(model, shapes[:, m])
+        elif groups[m] == "seat":
+            base[m] = "seat bounce"
+
+    cutoff = resolution_cutoff(model)
+    if model.body == "lumped":
+        resolved = np.ones(n_modes, dtype=bool)
+    else:
+        judged = (fractions["body"] > BODY_SHARE_JUDGED) | (dominant == 0)
+        # Bending of a resolved order up to the cutoff, anything else up to half of it.
+        limit = np.where(orders >= 1, cutoff, CUTOFF_MARGIN * cutoff)
+        resolved = ~judged | (omega <= limit)
+        resolved &= orders <= resolved_bending_order(model.n_elements)
+
+    # One mode per name: the lowest in frequency keeps it.
+    labels = [""] * n_modes
+    taken: set[str] = set()
+    unclassified = dict.fromkeys(ENERGY_GROUPS, 0)
+    for m in np.argsort(omega, kind="stable").tolist():
+        name = base[m]
+        if name and name not in taken:
+            taken.add(name)
+            labels[m] = name if resolved[m] else name + UNRESOLVED_SUFFIX
+        else:
+            orders[m] = 0
+            unclassified[groups[m]] += 1
+            labels[m] = f"{_GROUP_NOUNS[groups[m]]} mode (unclassified, {unclassified[groups[m]]})"
+    for array in (orders, resolved):
+        array.setflags(write=False)
+    return ModeClassification(labels=tuple(labels), groups=groups, bending_orders=orders,
+                              resolved=resolved, cutoff=cutoff)
+
+
+def mode_labels(model: CoachModel, shapes: NDArray[np.float64],
+                angular_frequencies: NDArray[np.float64] | None = None) -> tuple[str, ...]:
+    """A unique, readable name for each (real) mode shape.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model the shapes belong to.
+    shapes : ndarray, shape (n_dof, n_modes)
+        Real mode shapes as columns [DOF units].
+    angular_frequencies : ndarray, shape (n_modes,), optional
+        Their natural angular frequencies [rad/s] (default: Rayleigh quotients).
 
     Returns
     -------
     tuple of str
         E.g. ``"body bounce"``, ``"first body bending"``, ``"bogie pitch, out of phase"``,
-        ``"axle hop (+ + - -)"``, ``"seat bounce"``.
+        ``"axle hop (+ + - -)"``, ``"seat bounce"``, ``"third body bending (under-resolved)"``,
+        ``"body mode (unclassified, 1)"``.
     """
-    fractions = energy_fractions(model, shapes)
-    names = list(fractions)
-    dominant = np.argmax(np.stack([fractions[k] for k in names]), axis=0)
-    labels = [""] * shapes.shape[1]
-    body = np.flatnonzero(dominant == names.index("body"))
-    if body.size:
-        for m, label in zip(body, _body_labels(model, shapes[:, body]), strict=True):
-            labels[m] = label
-    for m in range(shapes.shape[1]):
-        group = names[dominant[m]]
-        if group == "bogies":
-            labels[m] = _bogie_label(model, shapes[:, m])
-        elif group == "axles":
-            labels[m] = _axle_label(model, shapes[:, m])
-        elif group == "seat":
-            labels[m] = "seat bounce"
-    return tuple(labels)
+    return classify_modes(model, shapes, angular_frequencies).labels

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
-from .classify import energy_fractions, mode_labels
+from .classify import ModeClassification, classify_modes, energy_fractions
 
 __all__ = [
     "DampedModes",
@@ -46,13 +46,6 @@ __all__ = [
 ]
 
 TWO_PI = 2.0 * np.pi
-
-
-def _first_bending(labels: tuple[str, ...]) -> int | None:
-    for i, label in enumerate(labels):
-        if label == "first body bending":
-            return i
-    return None
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,9 +73,30 @@ class UndampedModes:
         return self.angular_frequencies / TWO_PI
 
     @cached_property
+    def classification(self) -> ModeClassification:
+        """Names, bending orders and mesh resolution of the modes.
+
+        See :func:`coach_model.modal.classify.classify_modes`.
+        """
+        return classify_modes(self.model, self.shapes, self.angular_frequencies)
+
+    @property
     def labels(self) -> tuple[str, ...]:
-        """A name for each mode (see :mod:`coach_model.modal.classify`)."""
-        return mode_labels(self.model, self.shapes)
+        """A unique name for each mode (see :mod:`coach_model.modal.classify`)."""
+        return self.classification.labels
+
+    @property
+    def resolved(self) -> NDArray[np.bool_]:
+        """Whether the body's mesh resolves each mode, shape (n,) [-].
+
+        A beam body resolves bending of order n with at least ``2 (n + 1)`` elements (two per
+        half-wave) below the frequency of the first order it does not resolve
+        (:func:`coach_model.modal.classify.resolution_cutoff`), other modes below half of that
+        frequency; a bogie, axle or seat mode with
+        at most 1 % of its kinetic energy in the body, and every mode of the lumped body, count
+        as resolved. The name of a mode that is not resolved ends in ``" (under-resolved)"``.
+        """
+        return self.classification.resolved
 
     @cached_property
     def energy_fractions(self) -> dict[str, NDArray[np.float64]]:
@@ -91,8 +105,12 @@ class UndampedModes:
 
     @property
     def first_bending_index(self) -> int | None:
-        """Index of the first vertical body bending mode, or None (lumped body)."""
-        return _first_bending(self.labels)
+        """Index of the first vertical body bending mode, or None (lumped body, or none named).
+
+        The mode named ``"first body bending"``, with or without the under-resolved suffix: check
+        ``resolved`` at this index.
+        """
+        return self.classification.index_of_bending(1)
 
     @property
     def first_bending_frequency_hz(self) -> float | None:
@@ -177,26 +195,46 @@ class DampedModes:
         return undamped_modes(self.model)
 
     @cached_property
-    def labels(self) -> tuple[str, ...]:
-        """Name of each mode: that of the undamped mode it pairs with by mass-weighted MAC."""
+    def undamped_pairs(self) -> NDArray[np.intp]:
+        """Index of the undamped mode each mode pairs with, shape (n_modes,) [-].
+
+        Largest mass-weighted modal assurance criterion, one to one (so that a degenerate
+        group, e.g. four axles hopping at one frequency, keeps different names); overdamped
+        modes beyond the count of undamped ones take their best match.
+        """
         phi = self.undamped.shapes
         psi = self.shapes
         M = self.model.M
-        cross = np.abs(phi.T @ M @ psi) ** 2
-        norms = np.real(np.einsum("im,ij,jm->m", psi.conj(), M, psi))
+        # M is real: two real products instead of one complex one (and no O(n^3) einsum).
+        M_psi = M @ psi.real + 1j * (M @ psi.imag)
+        cross = np.abs(phi.T @ M_psi) ** 2
+        norms = np.real(np.sum(psi.conj() * M_psi, axis=0))
         mac = cross / norms[None, :]  # phi is mass-normalised
-        names = self.undamped.labels
-        # One-to-one pairing, so that a degenerate pair (four axles hopping at one frequency)
-        # keeps four different names.
         rows, cols = scipy.optimize.linear_sum_assignment(mac, maximize=True)
         best = np.argmax(mac, axis=0)
         best[cols] = rows
-        return tuple(names[i] for i in best)
+        best.setflags(write=False)
+        return best
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """Name of each mode: that of the undamped mode it pairs with by mass-weighted MAC."""
+        names = self.undamped.labels
+        return tuple(names[i] for i in self.undamped_pairs)
+
+    @property
+    def resolved(self) -> NDArray[np.bool_]:
+        """Whether the body's mesh resolves each mode (that of its undamped pair) [-]."""
+        return self.undamped.resolved[self.undamped_pairs]
 
     @property
     def first_bending_index(self) -> int | None:
         """Index (among the modes) of the first vertical body bending mode, or None."""
-        return _first_bending(self.labels)
+        i = self.undamped.first_bending_index
+        if i is None:
+            return None
+        found = np.flatnonzero(self.undamped_pairs == i)
+        return int(found[0]) if found.size else None
 
     @property
     def first_bending_frequency_hz(self) -> float | None:
