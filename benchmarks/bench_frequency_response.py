@@ -5,27 +5,31 @@ system: state ``q = [z, z']``, inputs the track profile and its rate under the f
 (8 inputs), the five outputs as ``y = C q + D [u; u']``; its (5 x 8) FRFs are then combined
 with the axle delays ``exp(-j w tau_i)`` and ``(Ku + j w Cu)`` into the same five transfer
 functions. Timed: the whole call (python-control: building the system and its response; ours:
-with the modes computed inside, and with precomputed modes). Medians of repeated runs, one run.
+with the modes computed inside, and with precomputed modes), in interleaved rounds (every
+contender once per round) so that a drifting machine load falls on all alike; medians.
 
-Run: ``/work/venv/bin/python benchmarks/bench_frequency_response.py``
+The headline columns are measured as a user runs it: the environment as it is, BLAS threads as
+numpy leaves them (nothing pinned by this script). The "pinned" columns, beside them and labelled,
+repeat the same measurement in a separate process started with ``OPENBLAS_NUM_THREADS=1``
+(``OMP_NUM_THREADS``, ``MKL_NUM_THREADS`` too), after the headline run; ``--no-pinned`` skips it.
+
+Run: ``python benchmarks/bench_frequency_response.py [--no-pinned]``
 """
 
 from __future__ import annotations
 
+import argparse
+import inspect
+import json
 import os
-
-# The dense problems here (25 DOF, 50 states) are too small to gain from BLAS threads; on a small
-# shared machine the threads only contend (seen here: 2 cores, 2x slower threaded). Every
-# contender in this script runs under the same setting, so the ratios compare algorithms. Set the
-# variable yourself to override.
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
-
 import statistics
-import timeit
+import subprocess
+import sys
+import time
 
 import control
 import numpy as np
+from threadpoolctl import threadpool_info
 
 from coach_model import build_model, damped_modes, presets
 from coach_model.modal import state_matrix
@@ -36,7 +40,11 @@ SPEED = 30.0  # [m/s]
 NAMES = ["body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25",
          "seat_acceleration", "secondary_deflection_1"]
 FREQUENCIES_HZ = np.linspace(0.1, 100.0, 2000)
-REPEATS = 7
+ROUNDS = 15
+PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+# all axles in phase: ``in_phase=True`` where the API has it, else ``speed=None``
+IN_PHASE = ({"in_phase": True}
+            if "in_phase" in inspect.signature(frequency_response).parameters else {})
 
 
 def peer_system(model):
@@ -72,37 +80,83 @@ def peer(model):
     return np.einsum("oif,fi->fo", drive, phase)
 
 
-def median_ms(function):
-    times = timeit.repeat(function, number=1, repeat=REPEATS)
-    return 1e3 * statistics.median(times)
+def interleaved_medians(contenders: dict, rounds: int) -> dict[str, float]:
+    """Median wall time [ms] of each contender, timed in turn round after round (after one
+    warm-up call each), so that a changing machine load falls on all alike."""
+    times: dict[str, list[float]] = {name: [] for name in contenders}
+    for func in contenders.values():
+        func()
+    for _ in range(rounds):
+        for name, func in contenders.items():
+            start = time.perf_counter()
+            func()
+            times[name].append(time.perf_counter() - start)
+    return {name: 1e3 * statistics.median(values) for name, values in times.items()}
+
+
+def blas_threads() -> str:
+    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
+    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
+                     if i["user_api"] == "blas") or "none found"
+
+
+def measure(model, modes) -> dict[str, float]:
+    """Median [ms] of each row, in this process's environment."""
+    return interleaved_medians({
+        "peer": lambda: peer(model),
+        "ours": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, speed=SPEED),
+        "reuse": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, speed=SPEED,
+                                            modes=modes),
+        "phase": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, **IN_PHASE),
+    }, ROUNDS)
+
+
+def pinned_medians() -> dict[str, float]:
+    """The same medians [ms] from a new process started with BLAS pinned to one thread."""
+    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
+                          check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.splitlines()[-1])
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-pinned", action="store_true", help="skip the pinned columns")
+    parser.add_argument("--json", action="store_true", help=argparse.SUPPRESS)  # the child
+    args = parser.parse_args()
     model = build_model(presets.modern_coach())
     assert model.n_dof == 25
     modes = damped_modes(model)
     _ = modes.left_shapes
-    ours = frequency_response(model, FREQUENCIES_HZ, NAMES, speed=SPEED).values
+    if args.json:
+        print(json.dumps({**measure(model, modes), "threads": blas_threads()}))
+        return
+    ours = frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, speed=SPEED).values
     reference = peer(model)
     error = np.max(np.abs(ours - reference), axis=0) / np.max(np.abs(reference), axis=0)
 
-    t_peer = median_ms(lambda: peer(model))
-    t_ours = median_ms(lambda: frequency_response(model, FREQUENCIES_HZ, NAMES, speed=SPEED))
-    t_reuse = median_ms(lambda: frequency_response(model, FREQUENCIES_HZ, NAMES, speed=SPEED,
-                                                   modes=modes))
-    t_phase = median_ms(lambda: frequency_response(model, FREQUENCIES_HZ, NAMES))
+    threads = blas_threads()
+    t = measure(model, modes)
+    pinned = None if args.no_pinned else pinned_medians()
     print(f"frequency response: {model.n_dof}-DOF beam coach, {FREQUENCIES_HZ.size} "
-          f"frequencies, {len(NAMES)} outputs, speed {SPEED} m/s; median of {REPEATS} runs")
-    print(f"{'method':<52}{'median [ms]':>12}{'speed-up':>10}")
-    rows = [("python-control 0.10 (ss + frequency_response)", t_peer),
-            ("coach_model frequency_response (modes inside)", t_ours),
-            ("coach_model frequency_response (modes precomputed)", t_reuse),
-            ("coach_model frequency_response (in phase, modes in)", t_phase)]
-    for label, t in rows:
-        print(f"{label:<52}{t:>12.3f}{t_peer / t:>9.1f}x")
+          f"frequencies, {len(NAMES)} outputs, speed {SPEED} m/s; medians of {ROUNDS} "
+          f"interleaved rounds")
+    print(f"default: environment as is, BLAS threads {threads}")
+    if pinned:
+        print(f"pinned: OPENBLAS_NUM_THREADS=1, separate process run after (BLAS threads "
+              f"{pinned['threads']})")
+    print(f"{'method':<52}{'default [ms]':>13}{'speed-up':>10}"
+          + (f"{'pinned [ms]':>13}{'speed-up':>10}" if pinned else ""))
+    rows = [("python-control 0.10 (ss + frequency_response)", "peer"),
+            ("coach_model frequency_response (modes inside)", "ours"),
+            ("coach_model frequency_response (modes precomputed)", "reuse"),
+            ("coach_model frequency_response (in phase, modes in)", "phase")]
+    for label, key in rows:
+        line = f"{label:<52}{t[key]:>13.3f}{t['peer'] / t[key]:>9.1f}x"
+        if pinned:
+            line += f"{pinned[key]:>13.3f}{pinned['peer'] / pinned[key]:>9.1f}x"
+        print(line)
     print(f"agreement with python-control, per output (max error / peak): "
           f"{', '.join(f'{e:.1e}' for e in error)}")
-
 
 if __name__ == "__main__":
     main()

@@ -21,28 +21,29 @@ times, relative to max |z_closed|. The closed form's own accuracy (1e-12 against
 ``solve_ivp`` runs) is shown in ``tests/test_harmonic_response.py``.
 
 Timings are medians over repeats on whatever machine runs the script; the four fast contenders are
-timed in interleaved rounds so that a changing load falls on all alike. On a small shared machine
-``OPENBLAS_NUM_THREADS=1`` steadies the numbers (the arrays here are too small to gain from BLAS
-threads).
+timed in interleaved rounds so that a changing load falls on all alike. They are measured as a
+user runs them: the environment as it is, BLAS threads as numpy leaves them (nothing pinned by
+this script). The "pinned" column, beside them and labelled, repeats the four fast contenders in
+a separate process started with ``OPENBLAS_NUM_THREADS=1`` (``OMP_NUM_THREADS``,
+``MKL_NUM_THREADS`` too), after the headline run; ``--no-pinned`` skips it.
+
+Run: ``python benchmarks/bench_harmonic_response.py [--no-pinned]``
 """
 
 from __future__ import annotations
 
-import os
-
-# The dense problems here (25 DOF, 50 states) are too small to gain from BLAS threads; on a small
-# shared machine the threads only contend (seen here: 2 cores, 2x slower threaded). Every
-# contender in this script runs under the same setting, so the ratios compare algorithms. Set the
-# variable yourself to override.
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
-
+import argparse
 import itertools
+import json
+import os
+import subprocess
+import sys
 import time as clock
 
 import control
 import numpy as np
 from scipy.integrate import solve_ivp
+from threadpoolctl import threadpool_info
 
 from coach_model import build_model, damped_modes, presets
 from coach_model.modal import state_matrix
@@ -53,6 +54,7 @@ N_TIME = 10_000
 STEP = 1e-3  # [s]
 AMPLITUDE = 0.02  # [m], the thesis's examples
 ROUNDS = 15
+PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 CASES = {
     "in phase, 2 Hz": {"frequency_hz": 2.0},
     "travelling, 25 m at 50 m/s": {"wavelength": 25.0, "speed": 50.0},
@@ -121,7 +123,14 @@ def solve_ivp_run(model, t, omega, delays, rtol, method):
     return out
 
 
-def main() -> None:
+def blas_threads() -> str:
+    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
+    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
+                     if i["user_api"] == "blas") or "none found"
+
+
+def setup():
+    """The model, its damped modes, the time grid and python-control's system."""
     model = build_model(presets.modern_coach())
     assert model.n_dof == 25
     modes = damped_modes(model)
@@ -133,34 +142,64 @@ def main() -> None:
     B[n:, :4] = minv @ model.track_displacement_input
     B[n:, 4:] = minv @ model.track_velocity_input
     system = control.ss(A, B, np.eye(2 * n), np.zeros((2 * n, 8)))
+    return model, modes, t, system
+
+
+def fast_contenders(model, modes, t, system, kind) -> tuple[dict, object]:
+    """The four fast contenders of one input kind, and the closed-form result."""
+    closed = harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, **kind)
+    u = np.asarray(closed.track_displacement)
+    ud = np.asarray(closed.track_velocity)
+    inputs = np.hstack([u, ud]).T
+    return {
+        "closed": lambda: harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, **kind),
+        "time": lambda: time_response(model, t, u, modes=modes),
+        "time2": lambda: time_response(model, t, u, ud, modes=modes),
+        "control": lambda: control.forced_response(system, t, inputs),
+    }, closed
+
+
+def pinned_medians() -> dict:
+    """The fast contenders' medians [s] from a new process started with BLAS pinned to one
+    thread: {case: {contender: seconds}, "threads": ...}."""
+    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
+                          check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-pinned", action="store_true", help="skip the pinned column")
+    parser.add_argument("--json", action="store_true", help=argparse.SUPPRESS)  # the child
+    args = parser.parse_args()
+    model, modes, t, system = setup()
+    n = model.n_dof
+    if args.json:
+        out: dict = {name: interleaved_medians(fast_contenders(model, modes, t, system, kind)[0],
+                                               ROUNDS)
+                     for name, kind in CASES.items()}
+        print(json.dumps({**out, "threads": blas_threads()}))
+        return
+    threads = blas_threads()
+    pinned = None
 
     print(f"25-DOF coach, {N_TIME} time points at {STEP * 1e3:g} ms; medians of repeated runs")
+    print(f"default: environment as is, BLAS threads {threads}")
     for name, kind in CASES.items():
-        closed = harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, **kind)
+        contenders, closed = fast_contenders(model, modes, t, system, kind)
         z_ref = np.asarray(closed.displacement)
-        u = np.asarray(closed.track_displacement)
-        ud = np.asarray(closed.track_velocity)
         omega = closed.angular_frequency
         rows = []
-
-        inputs = np.hstack([u, ud]).T
-        contenders = {
-            "closed": lambda kind=kind: harmonic_response(model, t, amplitude=AMPLITUDE,
-                                                          modes=modes, **kind),
-            "time": lambda u=u: time_response(model, t, u, modes=modes),
-            "time2": lambda u=u, ud=ud: time_response(model, t, u, ud, modes=modes),
-            "control": lambda inputs=inputs: control.forced_response(system, t, inputs),
-        }
         medians = interleaved_medians(contenders, ROUNDS)
         t_closed, t_time, t_control = medians["closed"], medians["time"], medians["control"]
         err_time = relative_error(contenders["time"]().displacement, z_ref)
         err_time2 = relative_error(contenders["time2"]().displacement, z_ref)
         z_control = contenders["control"]().outputs[:n].T
-        rows.append(("harmonic_response (closed form)", t_closed, 0.0))
-        rows.append(("time_response(u), FOH on u", t_time, err_time))
-        rows.append(("time_response(u, u'), FOH on both", medians["time2"], err_time2))
+        rows.append(("harmonic_response (closed form)", t_closed, 0.0, "closed"))
+        rows.append(("time_response(u), FOH on u", t_time, err_time, "time"))
+        rows.append(("time_response(u, u'), FOH on both", medians["time2"], err_time2, "time2"))
         rows.append(("control.forced_response (FOH)", t_control,
-                     relative_error(z_control, z_ref)))
+                     relative_error(z_control, z_ref), "control"))
 
         target = max(err_time, err_time2)
         best = None
@@ -173,7 +212,8 @@ def main() -> None:
                         lambda rtol=rtol, method=method, omega=omega, delays=closed.delays:
                         solve_ivp_run(model, t, omega, delays, rtol, method), 3)
                     if best is None or seconds < best[1]:
-                        best = (f"solve_ivp {method} rtol={rtol:.0e} (matched)", seconds, error)
+                        best = (f"solve_ivp {method} rtol={rtol:.0e} (matched)", seconds, error,
+                                None)
                     break
         if best is not None:
             rows.append(best)
@@ -182,13 +222,26 @@ def main() -> None:
         z_tight = solve_ivp_run(model, t, omega, closed.delays, 1e-10, "DOP853")
         tight = clock.perf_counter() - start
         rows.append(("solve_ivp DOP853 rtol=1e-10 (one run)", tight,
-                     relative_error(z_tight, z_ref)))
+                     relative_error(z_tight, z_ref), None))
 
+        if pinned is None and not args.no_pinned:
+            pinned = pinned_medians()  # after the first case's headline timings
+            print(f"pinned: OPENBLAS_NUM_THREADS=1, separate process (BLAS threads "
+                  f"{pinned['threads']})")
+        case_pinned = pinned[name] if pinned else None
         print(f"\n{name}")
-        print(f"{'call':<44} {'median':>10} {'error':>10} {'vs closed':>10} {'vs time_r.':>10}")
-        for label, seconds, error in rows:
-            print(f"{label:<44} {seconds * 1e3:>7.2f} ms {error:>10.1e} "
-                  f"{seconds / t_closed:>9.1f}x {seconds / t_time:>9.1f}x")
+        print(f"{'call':<44} {'default':>10} {'error':>10} {'vs closed':>10} {'vs time_r.':>10}"
+              + (f" {'pinned':>10} {'vs closed':>10}" if case_pinned else ""))
+        for label, seconds, error, key in rows:
+            line = (f"{label:<44} {seconds * 1e3:>7.2f} ms {error:>10.1e} "
+                    f"{seconds / t_closed:>9.1f}x {seconds / t_time:>9.1f}x")
+            if case_pinned and key:
+                line += (f" {case_pinned[key] * 1e3:>7.2f} ms "
+                         f"{case_pinned[key] / case_pinned['closed']:>9.1f}x")
+            print(line)
+        if case_pinned:
+            print(f"pinned: forced_response / harmonic_response = "
+                  f"{case_pinned['control'] / case_pinned['closed']:.1f}x")
         print(f"targets: forced_response / harmonic_response = {t_control / t_closed:.1f}x "
               f"(>= 5), solve_ivp / harmonic_response = "
               f"{(best[1] if best else float('nan')) / t_closed:.0f}x (>= 100); "

@@ -7,27 +7,29 @@ case: the Lyapunov equation of the same first-order system (scipy.linalg.
 solve_continuous_lyapunov), the textbook route a user would pick; plain, and with a diagonal
 state scaling (needed for accuracy: the body's variances are 1e-8 of the axles'). For the
 coloured case the accuracy of the automatic grid is shown against a dense 200001-point
-trapezoid. Medians of repeated runs, one run.
+trapezoid. Timed in interleaved rounds (every contender once per round), medians.
 
-Run: ``/work/venv/bin/python benchmarks/bench_random_response.py``
+The headline column is measured as a user runs it: the environment as it is, BLAS threads as
+numpy leaves them (nothing pinned by this script). The "pinned" column, beside it and labelled,
+repeats the same measurement in a separate process started with ``OPENBLAS_NUM_THREADS=1``
+(``OMP_NUM_THREADS``, ``MKL_NUM_THREADS`` too), after the headline run; ``--no-pinned`` skips it.
+
+Run: ``python benchmarks/bench_random_response.py [--no-pinned]``
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import os
-
-# The dense problems here (25 DOF, 50 states) are too small to gain from BLAS threads; on a small
-# shared machine the threads only contend (seen here: 2 cores, 2x slower threaded). Every
-# contender in this script runs under the same setting, so the ratios compare algorithms. Set the
-# variable yourself to override.
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
-
 import statistics
-import timeit
+import subprocess
+import sys
+import time
 
 import numpy as np
 import scipy.linalg
+from threadpoolctl import threadpool_info
 
 from coach_model import build_model, presets
 from coach_model.modal import state_matrix
@@ -39,12 +41,56 @@ from coach_model.track.spectra import FRASpectrum, WhiteNoiseSpectrum
 SPEED = 30.0  # [m/s]
 NAMES = ["body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25",
          "seat_acceleration", "secondary_deflection_1"]
-REPEATS = 15
+ROUNDS = 15
+PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
-def median_ms(function):
-    function()
-    return 1e3 * statistics.median(timeit.repeat(function, number=1, repeat=REPEATS))
+def interleaved_medians(contenders: dict, rounds: int) -> dict[str, float]:
+    """Median wall time [ms] of each contender, timed in turn round after round (after one
+    warm-up call each), so that a changing machine load falls on all alike."""
+    times: dict[str, list[float]] = {name: [] for name in contenders}
+    for func in contenders.values():
+        func()
+    for _ in range(rounds):
+        for name, func in contenders.items():
+            start = time.perf_counter()
+            func()
+            times[name].append(time.perf_counter() - start)
+    return {name: 1e3 * statistics.median(values) for name, values in times.items()}
+
+
+def blas_threads() -> str:
+    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
+    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
+                     if i["user_api"] == "blas") or "none found"
+
+
+ROWS = [
+    ("exact, FRA class 4 (coloured, quadrature)", "exact"),
+    ("modal (thesis), FRA class 4", "modal"),
+    ("exact, white-noise wheel forces (residues)", "white"),
+    ("peer: scipy Lyapunov, white-noise wheel forces", "lyapunov"),
+    ("peer: scipy Lyapunov, scaled states (accurate)", "lyapunov_scaled"),
+]
+
+
+def measure(model, fra, force) -> dict[str, float]:
+    """Median [ms] of each row, in this process's environment."""
+    return interleaved_medians({
+        "exact": lambda: random_response(model, fra, outputs=NAMES, speed=SPEED),
+        "modal": lambda: random_response(model, fra, outputs=NAMES, speed=SPEED,
+                                         method="modal"),
+        "white": lambda: random_response(model, force, outputs=NAMES, speed=SPEED),
+        "lyapunov": lambda: lyapunov_force(model, force.level),
+        "lyapunov_scaled": lambda: lyapunov_force(model, force.level, scaled=True),
+    }, ROUNDS)
+
+
+def pinned_medians() -> dict:
+    """The same medians [ms] from a new process started with BLAS pinned to one thread."""
+    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
+                          check=True, capture_output=True, text=True)
+    return json.loads(done.stdout.splitlines()[-1])
 
 
 def lyapunov_force(model, level, *, scaled=False):
@@ -70,35 +116,37 @@ def lyapunov_force(model, level, *, scaled=False):
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--no-pinned", action="store_true", help="skip the pinned column")
+    parser.add_argument("--json", action="store_true", help=argparse.SUPPRESS)  # the child
+    args = parser.parse_args()
     model = build_model(presets.modern_coach())
     fra = FRASpectrum(4)
     force = WhiteNoiseSpectrum(1e4, kind="force")
+    if args.json:
+        print(json.dumps({**measure(model, fra, force), "threads": blas_threads()}))
+        return
 
-    exact = random_response(model, fra, NAMES, speed=SPEED)
-    modal = random_response(model, fra, NAMES, speed=SPEED, method="modal")
+    exact = random_response(model, fra, outputs=NAMES, speed=SPEED)
+    modal = random_response(model, fra, outputs=NAMES, speed=SPEED, method="modal")
     lo, hi = exact.band_hz
     fine = np.geomspace(lo, hi, 200001)
-    H = frequency_response(model, fine, NAMES, speed=SPEED).values
+    H = frequency_response(model, fine, outputs=NAMES, speed=SPEED).values
     w = 2 * np.pi * fine
     dense = np.trapezoid(np.abs(H) ** 2 * fra.temporal_psd(w, speed=SPEED)[:, None], w, axis=0)
 
-    rows = [
-        ("exact, FRA class 4 (coloured, quadrature)",
-         median_ms(lambda: random_response(model, fra, NAMES, speed=SPEED))),
-        ("modal (thesis), FRA class 4",
-         median_ms(lambda: random_response(model, fra, NAMES, speed=SPEED, method="modal"))),
-        ("exact, white-noise wheel forces (residues)",
-         median_ms(lambda: random_response(model, force, NAMES, speed=SPEED))),
-        ("peer: scipy Lyapunov, white-noise wheel forces",
-         median_ms(lambda: lyapunov_force(model, force.level))),
-        ("peer: scipy Lyapunov, scaled states (accurate)",
-         median_ms(lambda: lyapunov_force(model, force.level, scaled=True))),
-    ]
+    threads = blas_threads()
+    t = measure(model, fra, force)
+    pinned = None if args.no_pinned else pinned_medians()
     print(f"random response: {model.n_dof}-DOF beam coach, {len(NAMES)} outputs, "
-          f"{SPEED} m/s; median of {REPEATS} runs (target < 5 ms)")
-    print(f"{'case':<50}{'median [ms]':>12}")
-    for label, t in rows:
-        print(f"{label:<50}{t:>12.3f}")
+          f"{SPEED} m/s; medians of {ROUNDS} interleaved rounds (target < 5 ms)")
+    print(f"default: environment as is, BLAS threads {threads}")
+    if pinned:
+        print(f"pinned: OPENBLAS_NUM_THREADS=1, separate process run after (BLAS threads "
+              f"{pinned['threads']})")
+    print(f"{'case':<50}{'default [ms]':>13}" + (f"{'pinned [ms]':>13}" if pinned else ""))
+    for label, key in ROWS:
+        print(f"{label:<50}{t[key]:>13.3f}" + (f"{pinned[key]:>13.3f}" if pinned else ""))
     print(f"automatic grid: {exact.frequencies_hz.size} points over {lo:.3g} to {hi:.4g} Hz")
     print("r.m.s., FRA 4 at 30 m/s:")
     print(f"{'output':<28}{'exact':>12}{'modal':>12}{'modal/exact-1':>15}{'grid vs dense':>15}")
@@ -106,7 +154,7 @@ def main() -> None:
         print(f"{name:<28}{exact.rms[k]:>12.5g}{modal.rms[k]:>12.5g}"
               f"{modal.rms[k] / exact.rms[k] - 1:>15.2e}"
               f"{exact.mean_square[k] / dense[k] - 1:>15.2e}")
-    white = random_response(model, force, NAMES, speed=SPEED)
+    white = random_response(model, force, outputs=NAMES, speed=SPEED)
     for scaled in (False, True):
         reference = lyapunov_force(model, force.level, scaled=scaled)
         label = "scaled" if scaled else "plain"
