@@ -45,6 +45,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
 from numpy.typing import NDArray
 
 from ..model.assembly import CoachModel
@@ -205,7 +206,31 @@ def _group_indices(model: CoachModel) -> dict[str, NDArray[np.intp]]:
             "axles": model.axle_dofs, "seat": seat}
 
 
-def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np.float64]]:
+def mass_product(model: CoachModel, shapes: NDArray) -> NDArray:
+    """``M @ shapes`` through the sparse mass matrix (banded body, diagonal rest).
+
+    O(n_dof) per column instead of O(n_dof^2); real and imaginary parts are multiplied apart.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model.
+    shapes : ndarray, shape (n_dof, n_modes)
+        Real or complex columns [DOF units].
+
+    Returns
+    -------
+    ndarray, shape (n_dof, n_modes)
+        ``M @ shapes`` [kg DOF units, per the DOF pairing].
+    """
+    M = scipy.sparse.csr_array(model.M)
+    if np.iscomplexobj(shapes):
+        return M @ shapes.real + 1j * (M @ shapes.imag)
+    return M @ shapes
+
+
+def energy_fractions(model: CoachModel, shapes: NDArray,
+                     mass_shapes: NDArray | None = None) -> dict[str, NDArray[np.float64]]:
     """Share of each mode's kinetic energy held by the body, the bogies, the axles and the seat.
 
     Parameters
@@ -214,6 +239,8 @@ def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np
         The model the shapes belong to.
     shapes : ndarray, shape (n_dof, n_modes)
         Mode shapes as columns (real, or complex displacement parts) [DOF units].
+    mass_shapes : ndarray, shape (n_dof, n_modes), optional
+        ``M @ shapes`` when already at hand.
 
     Returns
     -------
@@ -221,7 +248,9 @@ def energy_fractions(model: CoachModel, shapes: NDArray) -> dict[str, NDArray[np
         Fractions in [0, 1] summing to 1 per mode, keyed by ``ENERGY_GROUPS`` [-].
     """
     # M has no coupling between the groups, so the energy splits exactly by rows.
-    density = np.real(shapes.conj() * (model.M @ shapes))
+    if mass_shapes is None:
+        mass_shapes = mass_product(model, shapes)
+    density = np.real(shapes.conj() * mass_shapes)
     total = density.sum(axis=0)
     return {name: density[idx].sum(axis=0) / total
             for name, idx in _group_indices(model).items()}
@@ -252,34 +281,36 @@ def _body_samples(model: CoachModel, body: NDArray[np.float64]) -> NDArray[np.fl
         return rigid_point_vectors(x - 0.5 * L) @ body
     n = model.n_elements
     k = max(_SAMPLES_PER_ELEMENT, -(-_MIN_SHAPE_SAMPLES // n))
-    H = hermite_shape_functions(np.arange(k) / k, L / n)  # (k, 4)
-    w, theta = body[0::2], body[1::2]
-    # (k, n, modes): sample j of element e
-    inner = (H[:, 0, None, None] * w[None, :-1] + H[:, 1, None, None] * theta[None, :-1]
-             + H[:, 2, None, None] * w[None, 1:] + H[:, 3, None, None] * theta[None, 1:])
-    samples = inner.transpose(1, 0, 2).reshape(n * k, body.shape[1])
-    return np.vstack([samples, w[-1:]])
+    H = hermite_shape_functions(np.arange(k) / k, L / n)  # (k, 4): sample j of any element
+    # Sparse interpolation, 4 entries a row: sample j of element e from DOFs 2e .. 2e + 3.
+    element = np.repeat(np.arange(n), k)
+    rows = np.repeat(np.arange(n * k), 4)
+    cols = (2 * element[:, None] + np.arange(4)).ravel()
+    data = np.tile(H, (n, 1)).ravel()
+    B = scipy.sparse.csr_array((data, (rows, cols)), shape=(n * k, body.shape[0]))
+    return np.vstack([B @ body, body[-2:-1]])
 
 
 def _count_nodes(w: NDArray[np.float64]) -> NDArray[np.intp]:
-    """Sign changes along axis 0 of each column, ignoring near-zero samples."""
-    out = np.empty(w.shape[1], dtype=np.intp)
-    scale = 1e-3 * np.max(np.abs(w), axis=0)
-    for m in range(w.shape[1]):
-        col = w[:, m]
-        signs = np.sign(col[np.abs(col) > scale[m]])
-        out[m] = np.count_nonzero(signs[1:] != signs[:-1])
-    return out
+    """Sign changes along axis 0 of each column, ignoring near-zero samples (vectorised)."""
+    signs = np.where(np.abs(w) > 1e-3 * np.max(np.abs(w), axis=0), np.sign(w), 0.0)
+    # each sample takes the sign of the last sample at or before it that is not near zero
+    last = np.maximum.accumulate(np.where(signs != 0.0, np.arange(w.shape[0])[:, None], 0),
+                                 axis=0)
+    filled = np.take_along_axis(signs, last, axis=0)
+    return np.count_nonzero(filled[1:] * filled[:-1] < 0.0, axis=0).astype(np.intp)
 
 
-def _body_kinds(model: CoachModel, phi: NDArray[np.float64]):
-    """Kind ("bounce", "pitch", "bending", "") and bending order of body-dominated modes."""
-    idx = model.body_dofs
-    nb = idx.size
+def _body_kinds(model: CoachModel, phi: NDArray[np.float64], M_phi: NDArray[np.float64]):
+    """Kind ("bounce", "pitch", "bending", "") and bending order of body-dominated modes.
+
+    ``M_phi`` is ``M @ phi``; M has no coupling between the body and the rest.
+    """
+    nb = model.body_dofs.size
     Mb = model.M[:nb, :nb]  # the body's DOFs come first
     R = _rigid_basis(model)
     phi_b = phi[:nb]
-    M_phi = Mb @ phi_b
+    M_phi = M_phi[:nb]
     MR = Mb @ R
     gram = R.T @ MR
     coeff = np.linalg.solve(gram, R.T @ M_phi)
@@ -388,12 +419,13 @@ def classify_modes(model: CoachModel, shapes: NDArray[np.float64],
     shapes = np.asarray(shapes, dtype=float)
     n_modes = shapes.shape[1]
     if angular_frequencies is None:
-        quotient = (np.einsum("im,im->m", shapes, model.K @ shapes)
-                    / np.einsum("im,im->m", shapes, model.M @ shapes))
+        quotient = (np.einsum("im,im->m", shapes, scipy.sparse.csr_array(model.K) @ shapes)
+                    / np.einsum("im,im->m", shapes, mass_product(model, shapes)))
         omega = np.sqrt(np.maximum(quotient, 0.0))
     else:
         omega = np.asarray(angular_frequencies, dtype=float)
-    fractions = energy_fractions(model, shapes)
+    M_shapes = mass_product(model, shapes)
+    fractions = energy_fractions(model, shapes, M_shapes)
     dominant = np.argmax(np.stack([fractions[k] for k in ENERGY_GROUPS]), axis=0)
     groups = tuple(ENERGY_GROUPS[g] for g in dominant)
 
@@ -401,7 +433,7 @@ def classify_modes(model: CoachModel, shapes: NDArray[np.float64],
     orders = np.zeros(n_modes, dtype=np.intp)
     body = np.flatnonzero(dominant == 0)
     if body.size:
-        kinds, body_orders = _body_kinds(model, shapes[:, body])
+        kinds, body_orders = _body_kinds(model, shapes[:, body], M_shapes[:, body])
         for m, kind, n in zip(body, kinds, body_orders, strict=True):
             if kind == "bending":
                 base[m] = f"{ordinal(int(n))} body bending"

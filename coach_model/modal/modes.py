@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
-from .classify import ModeClassification, classify_modes, energy_fractions
+from .classify import ModeClassification, classify_modes, energy_fractions, mass_product
 
 __all__ = [
     "DampedModes",
@@ -204,10 +204,9 @@ class DampedModes:
         """
         phi = self.undamped.shapes
         psi = self.shapes
-        M = self.model.M
-        # M is real: two real products instead of one complex one (and no O(n^3) einsum).
-        M_psi = M @ psi.real + 1j * (M @ psi.imag)
-        cross = np.abs(phi.T @ M_psi) ** 2
+        # Sparse M, real products (no complex upcast of phi, no O(n^3) einsum).
+        M_psi = mass_product(self.model, psi)
+        cross = (phi.T @ M_psi.real) ** 2 + (phi.T @ M_psi.imag) ** 2
         norms = np.real(np.sum(psi.conj() * M_psi, axis=0))
         mac = cross / norms[None, :]  # phi is mass-normalised
         rows, cols = scipy.optimize.linear_sum_assignment(mac, maximize=True)
