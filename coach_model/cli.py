@@ -4,7 +4,12 @@
 [--json]`` prints the coach's natural modes as a table, or as one JSON object with ``--json``.
 ``coach-model ride PARAMS.json --speed V [--track NAME] [--outputs ...] [--method exact|modal]
 [--body ...] [--elements N] [--no-seat] [--json]`` prints the r.m.s. response on a random track.
+``coach-model comfort PARAMS.json --speed V [--track NAME] [--positions X ...] [--json]`` prints
+the ride-comfort indices (ISO 2631 a_w, EN 12299 N_MV,z estimate, Sperling Wz) over the pivots,
+at the centre, at the positions asked for and at the seat.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
+
+The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
 
 Bad input (a missing file, invalid JSON, a parameter out of range, a bad option) exits with
 status 2 and a one-line message on standard error naming the option or key as the user wrote it
@@ -23,6 +28,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
+from .comfort.ride import MEASURES, ride_comfort
 from .design import check_first_bending
 from .errors import CoachModelError, ParameterError
 from .modal import damped_modes, undamped_modes
@@ -31,6 +37,7 @@ from .model.assembly import MAX_ELEMENTS
 from .parameters import CoachParameters
 from .presets import PRESETS, preset
 from .response.random import random_response
+from .tables import mode_table_text, rms_table_text, text_table
 from .track.spectra import TRACK_SPECTRUM_NAMES, WHITE_NOISE_NAMES, track_spectrum
 from .validation import MAX_SPEED, MIN_SPEED, check_int, check_speed
 
@@ -65,8 +72,8 @@ def _parser() -> argparse.ArgumentParser:
                            f"{', '.join(TRACK_SPECTRUM_NAMES + WHITE_NOISE_NAMES)} "
                            "(default: german_low)")
     ride.add_argument("--outputs", nargs="+", metavar="NAME", default=None,
-                      help="output names (default: body acceleration at the leading end, "
-                           "centre and trailing end, seat acceleration)")
+                      help="output names (default: floor acceleration over each bogie pivot "
+                           "and at the centre, seat acceleration)")
     ride.add_argument("--method", choices=("exact", "modal"), default="exact",
                       help="exact (complex modes) or the thesis's modal method")
     ride.add_argument("--body", choices=("beam", "lumped"), default="beam",
@@ -75,6 +82,24 @@ def _parser() -> argparse.ArgumentParser:
                       help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
     ride.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     ride.add_argument("--json", action="store_true", help="print one JSON object")
+    comfort = sub.add_parser("comfort", help="ride comfort indices on a random track")
+    comfort.add_argument("params", metavar="PARAMS.json",
+                         help="coach parameters file (SI units)")
+    comfort.add_argument("--speed", type=float, required=True, metavar="V",
+                         help=f"running speed [m/s], {MIN_SPEED:g} to {MAX_SPEED:g}")
+    comfort.add_argument("--track", default="german_low", metavar="NAME",
+                         help="track spectrum: "
+                              f"{', '.join(TRACK_SPECTRUM_NAMES + WHITE_NOISE_NAMES)} "
+                              "(default: german_low)")
+    comfort.add_argument("--positions", nargs="+", type=float, metavar="X", default=None,
+                         help="further floor positions [m from the leading end]")
+    comfort.add_argument("--body", choices=("beam", "lumped"), default="beam",
+                         help="flexible finite-element or rigid car body (default: beam)")
+    comfort.add_argument("--elements", type=int, default=7, metavar="N",
+                         help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
+    comfort.add_argument("--no-seat", action="store_true",
+                         help="leave out the seat oscillator")
+    comfort.add_argument("--json", action="store_true", help="print one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -85,9 +110,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _check_options(args: argparse.Namespace) -> None:
     """Check the options by the names the user typed, before any file is read."""
-    if args.command in ("modes", "ride"):
+    if args.command in ("modes", "ride", "comfort"):
         check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
-    if args.command == "ride":
+    if args.command in ("ride", "comfort"):
         check_speed(args.speed, name="--speed")
         try:
             args.spectrum = track_spectrum(args.track)
@@ -137,6 +162,7 @@ def _modes_result(args: argparse.Namespace) -> dict[str, Any]:
     result["first_bending_minimum_hz"] = check.minimum_hz
     result["first_bending_passed"] = check.passed
     result["_check"] = str(check)
+    result["_table"] = mode_table_text(modes)
     return result
 
 
@@ -144,49 +170,65 @@ def _ride_result(args: argparse.Namespace) -> dict[str, Any]:
     params = CoachParameters.from_json(args.params)
     model = build_model(params, body=args.body, n_elements=args.elements,
                         seat=not args.no_seat)
-    outputs = args.outputs
-    if outputs is None:
-        L = params.body_length
-        outputs = [f"body_acceleration@{x:g}" for x in (0.0, L / 2, L)]
-        if model.has_seat:
-            outputs.append("seat_acceleration")
-    response = random_response(model, args.spectrum, outputs=outputs, speed=args.speed,
+    response = random_response(model, args.spectrum, outputs=args.outputs, speed=args.speed,
                                method=args.method)
     return {"body": model.body, "n_dof": model.n_dof, "speed": response.speed,
             "track": response.spectrum_name, "method": response.method,
             "band_hz": list(response.band_hz), "names": list(response.names),
-            "units": list(response.units), "rms": response.rms.tolist()}
+            "units": list(response.units), "rms": response.rms.tolist(),
+            "_table": rms_table_text(response)}
 
 
 def _ride_table(result: dict[str, Any]) -> str:
     low, high = result["band_hz"]
-    lines = [f"r.m.s. response of the {result['body']} model ({result['n_dof']} DOF) at "
-             f"{result['speed']:g} m/s on {result['track']}, {result['method']} method, "
-             f"{low:.3g} to {high:.3g} Hz (unweighted)"]
-    width = max(len(name) for name in result["names"])
-    for name, unit, rms in zip(result["names"], result["units"], result["rms"], strict=True):
-        lines.append(f"  {name:<{width}}  {rms:.6g} {unit}")
-    return "\n".join(lines)
+    return (f"r.m.s. response of the {result['body']} model ({result['n_dof']} DOF) at "
+            f"{result['speed']:g} m/s on {result['track']}, {result['method']} method, "
+            f"{low:.3g} to {high:.3g} Hz (unweighted)\n{result['_table']}")
 
 
 def _table(result: dict[str, Any]) -> str:
-    damped = "damping_ratios" in result
-    kind = "damped" if damped else "undamped"
+    kind = "damped" if "damping_ratios" in result else "undamped"
     mesh = f", {result['n_elements']} elements" if result["n_elements"] else ""
-    lines = [f"{kind} modes of the {result['body']} model{mesh}, {result['n_dof']} DOF"]
-    if damped:
-        lines.append(f"{'mode':>4}  {'f_n [Hz]':>10}  {'f_d [Hz]':>10}  {'zeta [-]':>8}  shape")
-        rows = zip(result["frequencies_hz"], result["damped_frequencies_hz"],
-                   result["damping_ratios"], result["labels"], strict=True)
-        for i, (fn, fd, zeta, label) in enumerate(rows, 1):
-            lines.append(f"{i:>4}  {fn:>10.3f}  {fd:>10.3f}  {zeta:>8.4f}  {label}")
-    else:
-        lines.append(f"{'mode':>4}  {'f [Hz]':>10}  shape")
-        rows = zip(result["frequencies_hz"], result["labels"], strict=True)
-        for i, (f, label) in enumerate(rows, 1):
-            lines.append(f"{i:>4}  {f:>10.3f}  {label}")
-    lines.append(result["_check"])
-    return "\n".join(lines)
+    return (f"{kind} modes of the {result['body']} model{mesh}, {result['n_dof']} DOF\n"
+            f"{result['_table']}\n{result['_check']}")
+
+
+def _comfort_result(args: argparse.Namespace) -> dict[str, Any]:
+    params = CoachParameters.from_json(args.params)
+    model = build_model(params, body=args.body, n_elements=args.elements,
+                        seat=not args.no_seat)
+    try:
+        comfort = ride_comfort(model, args.spectrum, speed=args.speed, positions=args.positions)
+    except ParameterError as exc:
+        if exc.key == "positions":
+            raise ParameterError("--positions", exc.value, exc.allowed) from None
+        raise
+    keys = ("output", "place", "x", *MEASURES, "ratings")
+    positions = [{key: row[key] for key in keys} for row in comfort.to_rows()]
+    worst_x, worst = comfort.worst("n_mv_z")
+    return {"body": model.body, "n_dof": model.n_dof, "speed": comfort.speed,
+            "track": comfort.spectrum_name, "band_hz": list(comfort.band_hz),
+            "positions": positions, "methods": comfort.methods,
+            "worst_n_mv_z": {"x": worst_x, "n_mv_z": worst}}
+
+
+def _comfort_table(result: dict[str, Any]) -> str:
+    low, high = result["band_hz"]
+    headers = ["place", "x [m]", "rms [m/s^2]", "a_w Wb [m/s^2]", "a_w Wk [m/s^2]",
+               "N_MV,z [-]", "Wz [-]", "EN 12299", "Sperling ride quality"]
+    rows = [[p["place"], "-" if p["x"] is None else f"{p['x']:g}", f"{p['rms']:.3g}",
+             f"{p['a_wb']:.3g}", f"{p['a_wk']:.3g}", f"{p['n_mv_z']:.2f}",
+             f"{p['sperling_wz']:.2f}", p["ratings"]["n_mv_z"],
+             p["ratings"]["sperling_ride_quality"]] for p in result["positions"]]
+    worst = result["worst_n_mv_z"]
+    return "\n".join([
+        f"ride comfort of the {result['body']} model ({result['n_dof']} DOF) at "
+        f"{result['speed']:g} m/s ({3.6 * result['speed']:.0f} km/h) on {result['track']}, "
+        f"{low:.3g} to {high:.3g} Hz",
+        text_table(headers, rows, left={0, 7, 8}),
+        f"worst along the floor: N_MV,z = {worst['n_mv_z']:.2f} at x = {worst['x']:g} m",
+        "N_MV,z: stationary Gaussian estimate of EN 12299's 6 a_ZP95; Wz: Sperling's spectral "
+        "formula (analytic B_z)."])
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -218,12 +260,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "preset":
             _write_preset(args)
             return 0
-        if args.command == "ride":
-            result = _ride_result(args)
+        if args.command in ("ride", "comfort"):
+            result = (_ride_result if args.command == "ride" else _comfort_result)(args)
             if args.json:
+                result.pop("_table", None)
                 sys.stdout.write(json.dumps(result) + "\n")
             else:
-                sys.stdout.write(_ride_table(result) + "\n")
+                table = _ride_table if args.command == "ride" else _comfort_table
+                sys.stdout.write(table(result) + "\n")
             return 0
         result = _modes_result(args)
     except (CoachModelError, OSError, _WriteError) as exc:
@@ -236,6 +280,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     if args.json:
         result.pop("_check")
+        result.pop("_table")
         sys.stdout.write(json.dumps(result) + "\n")
     else:
         sys.stdout.write(_table(result) + "\n")

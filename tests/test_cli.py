@@ -76,7 +76,7 @@ def test_modes_damped_json(capsys, params_file):
 def test_modes_damped_table(capsys, params_file):
     status, out, _ = run(capsys, ["modes", params_file, "--damped"])
     assert status == 0
-    assert "zeta" in out and "damped" in out
+    assert "damping ratio [-]" in out and "damped frequency [Hz]" in out
 
 
 def test_lumped_without_seat(capsys, params_file):
@@ -330,8 +330,8 @@ def test_ride_json_matches_an_independent_single_dof_reading(capsys, tmp_path):
 def test_ride_table_lists_the_default_outputs(capsys, params_file):
     status, out, _ = run(capsys, ["ride", params_file, "--speed", 44.4])
     assert status == 0
-    for name in ("body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25",
-                 "seat_acceleration"):
+    for name in ("body_acceleration@3", "body_acceleration@12.5", "body_acceleration@22",
+                 "seat_acceleration"):  # the package's default outputs: over the pivots, centre
         assert name in out
     assert "m/s^2" in out
 

@@ -10,7 +10,10 @@ One module per standard, pure functions, no dependency on the response classes:
 - :mod:`~coach_model.comfort.en12299`: vertical partial mean comfort N_MV,z (record; spectral
   estimates), continuous comfort Cc_z(t).
 - :mod:`~coach_model.comfort.sperling`: Sperling's Wz, spectral and harmonic, and its scales.
-- :mod:`~coach_model.comfort.results`: the frozen result objects.
+- :mod:`~coach_model.comfort.results`: the frozen result objects of those functions;
+- :mod:`~coach_model.comfort.ride`: the coach's comfort on a random track, over the floor's
+  measuring points, along the body and at the seat, at one speed or against speed
+  (:func:`ride_comfort`, :func:`comfort_against_speed`), results in the shared response shape.
 
 Conventions: SI units; one-sided PSDs per hertz, frequency axis first, shape (n_freq,) or
 (n_freq, n_out), giving results of shape (n_out,); records with time along ``axis``. Bad input
@@ -33,6 +36,14 @@ from .iso2631 import (
     weighted_rms_from_psd,
 )
 from .results import ContinuousComfort, MeanComfort, MeanComfortEstimate, SperlingIndex
+from .ride import (
+    MEASURE_UNITS,
+    MEASURES,
+    ComfortSpeedStudy,
+    RideComfort,
+    comfort_against_speed,
+    ride_comfort,
+)
 from .sperling import (
     sperling_frequency_factor,
     sperling_from_harmonics,
@@ -53,14 +64,19 @@ from .weightings import (
 )
 
 __all__ = [
+    "MEASURES",
+    "MEASURE_UNITS",
     "WEIGHTINGS",
     "WEIGHTING_NAMES",
+    "ComfortSpeedStudy",
     "ContinuousComfort",
     "MeanComfort",
     "MeanComfortEstimate",
+    "RideComfort",
     "SperlingIndex",
     "Weighting",
     "apply_weighting",
+    "comfort_against_speed",
     "comfort_reaction",
     "continuous_comfort_vertical",
     "crest_factor",
@@ -69,6 +85,7 @@ __all__ = [
     "mean_comfort_vertical",
     "mean_comfort_vertical_from_psd",
     "minimum_sampling_rate",
+    "ride_comfort",
     "sperling_frequency_factor",
     "sperling_from_harmonics",
     "sperling_from_psd",

@@ -11,6 +11,7 @@ from ..tables import (
     rms_table_html,
     rms_table_text,
 )
+from .comfort import comfort_profile_plot, comfort_speed_plot, weighted_spectrum_plot
 from .modes import (
     DEFAULT_MODE_COUNT,
     X_AXIS_TITLE,
@@ -38,6 +39,8 @@ __all__ = [
     "KMH_PER_MS",
     "X_AXIS_TITLE",
     "Y_AXIS_TITLE",
+    "comfort_profile_plot",
+    "comfort_speed_plot",
     "frequency_comparison_plot",
     "frequency_response_plot",
     "frequency_table_figure",
@@ -57,4 +60,5 @@ __all__ = [
     "squared_unit",
     "time_history_plot",
     "track_spectrum_plot",
+    "weighted_spectrum_plot",
 ]

@@ -48,6 +48,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from .._threads import model_dofs, small_blas
 from ..errors import ParameterError
 from ..modal.modes import DampedModes
 from ..model.assembly import CoachModel
@@ -345,6 +346,7 @@ def _units(outputs: OutputSet, input: str) -> tuple[str, ...]:
     return tuple(f"({u})/{per}" if "/" in u else f"{u}/{per}" for u in outputs.units)
 
 
+@small_blas(size=model_dofs)
 def frequency_response(model: CoachModel, frequencies_hz: ArrayLike, *,
                        outputs: OutputsArgument = None, speed: float | None = None,
                        in_phase: bool = False, input: InputKind = "track",

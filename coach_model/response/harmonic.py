@@ -51,6 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._threads import model_dofs, small_blas
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from ..validation import check_bool, real_number
@@ -254,6 +255,7 @@ def _excitation(model: CoachModel, frequency_hz: object, wavelength: object, spe
     return v / lw, lw, v, phase, delays
 
 
+@small_blas(size=model_dofs)
 def harmonic_response(model: CoachModel, time: ArrayLike, *, amplitude: float,
                       frequency_hz: float | None = None, wavelength: float | None = None,
                       speed: float | None = None, in_phase: bool = False,

@@ -214,6 +214,33 @@ def output(model: CoachModel, name: str) -> Output:
     raise ParameterError("output", name, f"an output name: {_ALLOWED}")
 
 
+def _batched_body_outputs(model: CoachModel, names: list[str]) -> dict[int, Output]:
+    """The valid ``body_...@X`` outputs among ``names``, from one interpolation call.
+
+    A profile of 50 positions along the body is one matrix evaluation instead of 50; anything
+    that does not parse here is left to :func:`output` (which also words its errors).
+    """
+    pattern = _PATTERNS[0][0]
+    found: dict[int, tuple[float, int]] = {}
+    L = model.params.body_length
+    for i, name in enumerate(names):
+        match = pattern.fullmatch(name.strip()) if isinstance(name, str) else None
+        if match is None:
+            continue
+        try:
+            x = float(match.group(2))
+        except ValueError:
+            continue
+        if 0.0 <= x <= L:
+            found[i] = (x, _KINDS[match.group(1)])
+    if not found:
+        return {}
+    rows = model.body_displacement_matrix([x for x, _ in found.values()])
+    no_track = np.zeros(4)
+    return {i: Output(names[i], _UNITS[order], rows[j], no_track, order)
+            for j, (i, (_x, order)) in enumerate(found.items())}
+
+
 def output_set(model: CoachModel, outputs: str | Sequence[str]) -> OutputSet:
     """Several outputs of ``model`` by name, stacked.
 
@@ -239,7 +266,8 @@ def output_set(model: CoachModel, outputs: str | Sequence[str]) -> OutputSet:
     repeated = sorted({name for name in names if names.count(name) > 1})
     if repeated:
         raise ParameterError("outputs", repeated[0], "each output name once")
-    outs = tuple(output(model, name) for name in names)
+    outs = _batched_body_outputs(model, names)
+    outs = tuple(outs.get(i) or output(model, name) for i, name in enumerate(names))
     weights = np.stack([o.dof_weights for o in outs])
     track = np.stack([o.track_weights for o in outs])
     derivatives = np.array([o.derivative for o in outs], dtype=np.intp)

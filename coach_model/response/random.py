@@ -65,6 +65,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._threads import model_dofs, small_blas
 from ..errors import ParameterError
 from ..modal.modes import UndampedModes
 from ..model.assembly import CoachModel
@@ -251,6 +252,7 @@ class _ModalSystem:
                              track=self.track, derivatives=self.derivatives)
 
 
+@small_blas(size=model_dofs)
 def modal_damping_coupling(model: CoachModel, *, modes: ModesArgument = None) -> float:
     """How far the damping is from proportional, in the undamped modal basis.
 
@@ -441,6 +443,7 @@ def _band_hz(spectrum: TrackSpectrum, speed: float, frequency_range_hz: object,
 
 # --- the public function -------------------------------------------------------------------------
 
+@small_blas(size=model_dofs)
 def random_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: float,
                     outputs: OutputsArgument = None, in_phase: bool = False,
                     method: Method = "exact", frequencies_hz: ArrayLike | None = None,

@@ -48,6 +48,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._threads import model_dofs, small_blas
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from ._common import (
@@ -195,6 +196,7 @@ def _check_track(value: ArrayLike | None, n_time: int, name: str, unit: str
     return array
 
 
+@small_blas(size=model_dofs)
 def time_response(model: CoachModel, time: ArrayLike, track_displacement: ArrayLike, *,
                   track_velocity: ArrayLike | None = None, outputs: OutputsArgument = None,
                   initial_displacement: ArrayLike | None = None,

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._threads import model_dofs, small_blas
 from ..model.assembly import CoachModel
 from ..track.realisation import ProfileRealisation, axle_inputs
 from ._common import ModesArgument, OutputsArgument, check_model, delays_and_speed
@@ -21,6 +22,7 @@ from .time_response import TimeResponse, time_response
 __all__ = ["track_run_response"]
 
 
+@small_blas(size=model_dofs)
 def track_run_response(model: CoachModel, realisation: ProfileRealisation, time: ArrayLike, *,
                        speed: float, in_phase: bool = False, start: float = 0.0,
                        outputs: OutputsArgument = None,

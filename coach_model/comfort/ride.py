@@ -1,0 +1,546 @@
+"""Ride comfort of the coach on a random track: the indices where passengers sit and stand.
+
+:func:`ride_comfort` runs one stationary random response (:func:`coach_model.random_response`,
+exact complex modes) for the floor (body) acceleration at the customary measuring points and along
+the whole body, and the seat's acceleration, and evaluates every index from the one-sided
+acceleration PSDs per hertz:
+
+=================  ===========================================================  =======
+measure            what                                                         unit
+=================  ===========================================================  =======
+``rms``            unweighted r.m.s. acceleration over the band                 m/s^2
+``a_wb``           ISO 2631-4 / ISO 8041 Wb-weighted r.m.s. (rail vehicles)      m/s^2
+``a_wk``           ISO 2631-1 Wk-weighted r.m.s. (seated, vertical)             m/s^2
+``n_mv_z``         EN 12299 vertical partial mean comfort ``6 a_ZP95``,          -
+                   ESTIMATE for a stationary Gaussian response: the 95th
+                   percentile of the 5 s r.m.s. from a chi-square model of the
+                   5 s mean square (:func:`~coach_model.comfort.en12299.
+                   mean_comfort_vertical_from_psd`, method "gaussian_p95")
+``n_mv_z_mean``    the plainer estimate ``6 a_wb`` (mean, not 95th percentile;   -
+                   reads low by 10 to 30 % on the preset)
+``sperling_wz``    Sperling's Wz, spectral formula with the analytic B_z         -
+                   weighting (:func:`~coach_model.comfort.sperling.
+                   sperling_from_psd`)
+=================  ===========================================================  =======
+
+Where
+-----
+- ``"floor over pivot 1"``, ``"floor at centre"``, ``"floor over pivot 2"``: the body at
+  ``L/2 -+ bogie_spacing/2`` and ``L/2`` (EN 12299's measuring points on the floor);
+- any positions the caller names (``positions``, metres from the leading end);
+- ``"seat"``: the seat + passenger mass's acceleration (with a seat), the passenger's input;
+- a profile of ``profile_points`` evenly spaced positions from end to end (default 51), to see
+  where along the coach comfort is worst.
+
+Band: the random response's band, ``frequency_range_hz`` (default 0.1 to 100 Hz, the band of the
+weightings) intersected with the track spectrum's stated wavelength validity at the speed (an FRA
+spectrum, stated for 1.524 to 304.8 m, reaches 29 Hz at 44.4 m/s): the indices are those of the
+band the spectrum covers. The PSD grid is the random response's automatic one (every modal peak
+resolved); on it Simpson's rule (:func:`simpson_weights`) reproduces the response's own mean
+square to 1e-7.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._threads import model_dofs, small_blas
+from ..errors import ParameterError
+from ..model.assembly import CoachModel
+from ..response._common import ModesArgument, check_model, select_modes
+from ..response.random import DEFAULT_FREQUENCY_RANGE_HZ, random_response
+from ..response.result import ResponseResult
+from ..track.spectra import TrackSpectrum, track_spectrum
+from ..validation import check_int, check_speed
+from .en12299 import WINDOW_S, gaussian_p95_factor, mean_comfort_label
+from .iso2631 import comfort_reaction
+from .sperling import (
+    SPECTRAL_FACTOR,
+    sperling_perception,
+    sperling_ride_quality,
+    sperling_weighting,
+)
+from .weightings import weighting_magnitude
+
+__all__ = [
+    "MEASURES",
+    "MEASURE_UNITS",
+    "ComfortSpeedStudy",
+    "RideComfort",
+    "comfort_against_speed",
+    "ride_comfort",
+    "simpson_weights",
+]
+
+#: The indices computed, in the order of the first axis of ``RideComfort.values``.
+MEASURES = ("rms", "a_wb", "a_wk", "n_mv_z", "n_mv_z_mean", "sperling_wz")
+
+#: Their units.
+MEASURE_UNITS = ("m/s^2", "m/s^2", "m/s^2", "-", "-", "-")
+
+#: Which formula produced each measure (reported with the results).
+MEASURE_METHODS = {
+    "rms": "unweighted r.m.s. of the acceleration PSD over the band",
+    "a_wb": "ISO 2631-4 / ISO 8041 Wb-weighted r.m.s. (Simpson's rule over the PSD)",
+    "a_wk": "ISO 2631-1 Wk-weighted r.m.s. (Simpson's rule over the PSD)",
+    "n_mv_z": "EN 12299 N_MV,z = 6 a_ZP95, stationary Gaussian ESTIMATE (chi-square 5 s mean "
+              "square, Wb)",
+    "n_mv_z_mean": "EN 12299 N_MV,z ~ 6 a_wb, stationary Gaussian ESTIMATE (mean, not 95th "
+                   "percentile)",
+    "sperling_wz": "Sperling Wz, spectral formula 4.42 (int B_z^2 G df)^0.15, analytic B_z",
+}
+
+#: Default number of positions of the comfort profile along the body.
+DEFAULT_PROFILE_POINTS = 51
+_MAX_PROFILE_POINTS = 1001
+
+
+@dataclass(frozen=True, eq=False)
+class RideComfort(ResponseResult):
+    """Comfort indices of the coach on a random track at one speed.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The acceleration outputs evaluated (``"body_acceleration@X"``, ``"seat_acceleration"``):
+        the measuring points, the caller's positions, then the seat.
+    units : tuple of str
+        Unit of each output's acceleration ("m/s^2").
+    values : ndarray, shape (n_measure, n_out)
+        Every measure (:data:`MEASURES`, units :data:`MEASURE_UNITS`) at every output;
+        ``result[name]`` is one output's column, ``result.measure(m)`` one measure's row.
+    places : tuple of str
+        What each output is: "floor over pivot 1", "floor at centre", "floor over pivot 2",
+        "floor at x = X m" or "seat".
+    positions : tuple of float or None
+        Each output's position from the leading end [m]; None for the seat.
+    seat_position : float or None
+        Where the seat stands along the body [m]; None without a seat.
+    measures : tuple of str
+        :data:`MEASURES`.
+    measure_units : tuple of str
+        :data:`MEASURE_UNITS`.
+    methods : dict of str to str
+        Which formula produced each measure.
+    profile_positions : ndarray, shape (n_profile,)
+        Positions of the comfort profile along the body [m], end to end.
+    profile_values : ndarray, shape (n_measure, n_profile)
+        Every measure along the profile (floor acceleration) [measure units].
+    frequencies_hz : ndarray, shape (n_freq,)
+        Frequencies of the PSDs [Hz].
+    psd_per_hz : ndarray, shape (n_freq, n_out)
+        One-sided unweighted acceleration PSD of each output [(m/s^2)^2/Hz].
+    speed : float
+        Running speed [m/s].
+    in_phase : bool
+        True when the axle delays were dropped.
+    spectrum_name : str
+        The track spectrum (``coach_model.track.track_spectrum`` accepts it back).
+    band_hz : tuple of float
+        Frequency band of the indices [Hz].
+    """
+
+    places: tuple[str, ...]
+    positions: tuple[float | None, ...]
+    seat_position: float | None
+    measures: tuple[str, ...]
+    measure_units: tuple[str, ...]
+    methods: dict[str, str] = field(repr=False)
+    profile_positions: NDArray[np.float64] = field(repr=False)
+    profile_values: NDArray[np.float64] = field(repr=False)
+    frequencies_hz: NDArray[np.float64] = field(repr=False)
+    psd_per_hz: NDArray[np.float64] = field(repr=False)
+    speed: float
+    in_phase: bool
+    spectrum_name: str
+    band_hz: tuple[float, float]
+
+    _plot_function: ClassVar[str] = "comfort_profile_plot"
+
+    def measure(self, measure: str) -> NDArray[np.float64]:
+        """One measure at every output.
+
+        Parameters
+        ----------
+        measure : str
+            One of :data:`MEASURES`.
+
+        Returns
+        -------
+        ndarray, shape (n_out,)
+            [its unit, :data:`MEASURE_UNITS`].
+        """
+        return self.values[_measure_index(measure)]
+
+    def profile(self, measure: str) -> NDArray[np.float64]:
+        """One measure along the body's profile (at ``profile_positions``).
+
+        Parameters
+        ----------
+        measure : str
+            One of :data:`MEASURES`.
+
+        Returns
+        -------
+        ndarray, shape (n_profile,)
+            [its unit].
+        """
+        return self.profile_values[_measure_index(measure)]
+
+    def worst(self, measure: str = "n_mv_z") -> tuple[float, float]:
+        """Where along the body a measure is worst (largest), from the profile.
+
+        Parameters
+        ----------
+        measure : str, optional
+            One of :data:`MEASURES`; default "n_mv_z".
+
+        Returns
+        -------
+        (float, float)
+            Position [m] and value [its unit].
+        """
+        row = self.profile(measure)
+        k = int(np.argmax(row))
+        return float(self.profile_positions[k]), float(row[k])
+
+    def ratings(self, name: str) -> dict[str, str]:
+        """The rating words of one output's indices, each on its own scale.
+
+        Parameters
+        ----------
+        name : str
+            One of ``names``.
+
+        Returns
+        -------
+        dict of str to str
+            ``"a_wb"`` and ``"a_wk"``: ISO 2631-1 Annex C likely reaction; ``"n_mv_z"``:
+            EN 12299 comfort scale; ``"sperling_ride_quality"`` and ``"sperling_perception"``:
+            Sperling's two scales.
+        """
+        column = self[name]
+        wz = float(column[_measure_index("sperling_wz")])
+        return {
+            "a_wb": comfort_reaction(float(column[_measure_index("a_wb")])),
+            "a_wk": comfort_reaction(float(column[_measure_index("a_wk")])),
+            "n_mv_z": mean_comfort_label(float(column[_measure_index("n_mv_z")])),
+            "sperling_ride_quality": sperling_ride_quality(wz),
+            "sperling_perception": sperling_perception(wz),
+        }
+
+    def to_rows(self) -> list[dict[str, Any]]:
+        """One dict per output, for tables and JSON.
+
+        Returns
+        -------
+        list of dict
+            Keys ``output``, ``place``, ``x`` [m] (None for the seat), every measure (its unit
+            in :data:`MEASURE_UNITS`) and ``ratings`` (:meth:`ratings`).
+        """
+        rows = []
+        for k, name in enumerate(self.names):
+            row: dict[str, Any] = {"output": name, "place": self.places[k],
+                                   "x": self.positions[k]}
+            row.update({m: float(self.values[i, k]) for i, m in enumerate(self.measures)})
+            row["ratings"] = self.ratings(name)
+            rows.append(row)
+        return rows
+
+
+def _measure_index(measure: str) -> int:
+    if measure not in MEASURES:
+        raise ParameterError("measure", measure, f"one of {', '.join(MEASURES)}")
+    return MEASURES.index(measure)
+
+
+def _check_positions(model: CoachModel, positions: ArrayLike | None) -> list[float]:
+    if positions is None:
+        return []
+    L = model.params.body_length
+    allowed = f"positions along the body [m], 0 <= x <= body_length = {L:g} m"
+    try:
+        x = np.atleast_1d(np.asarray(positions, dtype=float))
+    except (TypeError, ValueError):
+        raise ParameterError("positions", positions, allowed) from None
+    if x.ndim != 1 or not np.all(np.isfinite(x)):
+        raise ParameterError("positions", positions, allowed)
+    bad = (x < 0.0) | (x > L)
+    if np.any(bad):
+        raise ParameterError("positions", float(x[bad][0]), allowed)
+    return [float(v) for v in x]
+
+
+def _name(x: float | None) -> str:
+    """The output name of the floor at x (short when exact), or the seat's."""
+    if x is None:
+        return "seat_acceleration"
+    short = f"{x:g}"
+    return f"body_acceleration@{short if float(short) == x else repr(x)}"
+
+
+def simpson_weights(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Weights ``w`` with ``w @ y == scipy.integrate.simpson(y, x=x)`` for every ``y``.
+
+    Composite Simpson's rule on an uneven grid (pairs of intervals), and for an even number of
+    points scipy's correction of the last interval (Cartwright's formula, scipy >= 1.11). One
+    weight vector serves every output and every weighting: the indices are then matrix-vector
+    products instead of one quadrature each.
+
+    Parameters
+    ----------
+    x : ndarray, shape (n,)
+        Strictly increasing abscissae, n >= 3 [any unit].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        [unit of x].
+    """
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    w = np.zeros(n)
+    stop = n if n % 2 == 1 else n - 1  # odd count of points for the composite part
+    h = np.diff(x[:stop])
+    h0, h1 = h[0::2], h[1::2]
+    total = h0 + h1
+    w[0:stop - 2:2] += total / 6.0 * (2.0 - h1 / h0)
+    w[1:stop - 1:2] += total / 6.0 * total**2 / (h0 * h1)
+    w[2:stop:2] += total / 6.0 * (2.0 - h0 / h1)
+    if stop < n:
+        g0, g1 = x[-2] - x[-3], x[-1] - x[-2]
+        w[-1] += (2.0 * g1**2 + 3.0 * g0 * g1) / (6.0 * (g0 + g1))
+        w[-2] += (g1**2 + 3.0 * g0 * g1) / (6.0 * g0)
+        w[-3] -= g1**3 / (6.0 * g0 * (g0 + g1))
+    return w
+
+
+def _indices(frequencies_hz: NDArray[np.float64], psd_per_hz: NDArray[np.float64]
+             ) -> NDArray[np.float64]:
+    """Every measure of every PSD column, shape (n_measure, n_out).
+
+    The same formulas as :func:`~coach_model.comfort.iso2631.weighted_rms_from_psd`,
+    :func:`~coach_model.comfort.en12299.mean_comfort_vertical_from_psd` (both methods) and
+    :func:`~coach_model.comfort.sperling.sperling_from_psd` with Simpson's rule, evaluated as
+    products with one weight vector (tested equal to them).
+    """
+    w = simpson_weights(frequencies_hz)
+    wb2 = weighting_magnitude("Wb", frequencies_hz) ** 2
+    wk2 = weighting_magnitude("Wk", frequencies_hz) ** 2
+    b2 = sperling_weighting(frequencies_hz) ** 2
+    gb = wb2[:, None] * psd_per_hz
+    mean_square_b = w @ gb
+    with np.errstate(divide="ignore", invalid="ignore"):
+        square = w @ (gb * gb)
+        nu = np.where(square > 0.0, 2.0 * WINDOW_S * mean_square_b**2 / square, np.inf)
+    nu = np.maximum(nu, 1.0)
+    a_wb = np.sqrt(np.maximum(mean_square_b, 0.0))
+    rows = {
+        "rms": np.sqrt(np.maximum(w @ psd_per_hz, 0.0)),
+        "a_wb": a_wb,
+        "a_wk": np.sqrt(np.maximum(w @ (wk2[:, None] * psd_per_hz), 0.0)),
+        "n_mv_z": 6.0 * a_wb * np.asarray(gaussian_p95_factor(nu)),
+        "n_mv_z_mean": 6.0 * a_wb,
+        "sperling_wz": SPECTRAL_FACTOR * np.maximum(w @ (b2[:, None] * psd_per_hz), 0.0)**0.15,
+    }
+    return np.vstack([np.atleast_1d(rows[m]) for m in MEASURES])
+
+
+@small_blas(size=model_dofs)
+def ride_comfort(model: CoachModel, spectrum: TrackSpectrum | str, *, speed: float,
+                 positions: ArrayLike | None = None,
+                 profile_points: int = DEFAULT_PROFILE_POINTS, in_phase: bool = False,
+                 frequency_range_hz: tuple[float, float] = DEFAULT_FREQUENCY_RANGE_HZ,
+                 modes: ModesArgument = None) -> RideComfort:
+    """Comfort indices over the floor and at the seat on a random track (see the module).
+
+    Parameters
+    ----------
+    model : CoachModel
+        The coach.
+    spectrum : TrackSpectrum or str
+        The track spectrum, or its name (``"FRA4"``, ``"german_low"``, ...;
+        :func:`coach_model.track.track_spectrum`).
+    speed : float
+        Running speed [m/s], within the model's range.
+    positions : array_like, optional
+        Further floor positions to evaluate [m from the leading end], 0 <= x <= L.
+    profile_points : int, optional
+        Positions of the profile along the body, end to end, 2 to 1001. Default 51.
+    in_phase : bool, optional
+        All axles in phase (the thesis's case). Default False.
+    frequency_range_hz : (float, float), optional
+        Band [Hz], default (0.1, 100); intersected with the spectrum's validity at ``speed``.
+    modes : DampedModes, or a tuple holding it, or None, optional
+        Precomputed ``damped_modes(model)`` (a slider reuses it).
+
+    Returns
+    -------
+    RideComfort
+
+    Raises
+    ------
+    ParameterError
+        For an unknown track (``spectrum`` / ``name``), a speed out of range (``speed``), a
+        position off the body (``positions``), a bad ``profile_points``, or what
+        :func:`coach_model.random_response` refuses.
+
+    Examples
+    --------
+    >>> from coach_model import build_model, presets
+    >>> from coach_model.comfort import ride_comfort
+    >>> comfort = ride_comfort(build_model(presets.modern_coach()), "german_low", speed=44.4)
+    >>> comfort.places[:3]
+    ('floor over pivot 1', 'floor at centre', 'floor over pivot 2')
+    """
+    model = check_model(model)
+    if isinstance(spectrum, str):
+        spectrum = track_spectrum(spectrum)
+    v = check_speed(speed)
+    extra = _check_positions(model, positions)
+    n_profile = check_int("profile_points", profile_points, minimum=2,
+                          maximum=_MAX_PROFILE_POINTS)
+    params = model.params
+    L = params.body_length
+    pivots = params.bogie_positions
+    places = ["floor over pivot 1", "floor at centre", "floor over pivot 2"]
+    xs: list[float | None] = [pivots[0], 0.5 * L, pivots[1]]
+    for x in extra:
+        places.append(f"floor at x = {x:g} m")
+        xs.append(x)
+    if model.seat_dof is not None:
+        places.append("seat")
+        xs.append(None)
+    names = [_name(x) for x in xs]
+    profile_x = np.linspace(0.0, L, n_profile)
+    profile_names = [_name(float(x)) for x in profile_x]
+    unique = list(dict.fromkeys(names + profile_names))
+    response = random_response(model, spectrum, speed=v, outputs=unique, in_phase=in_phase,
+                               frequency_range_hz=frequency_range_hz,
+                               modes=select_modes(model, modes, damped=True))
+    f = response.frequencies_hz
+    psd = response.psd_per_hz
+    values = _indices(f, psd)
+    columns = [unique.index(name) for name in names]
+    profile_columns = [unique.index(name) for name in profile_names]
+    point_values = np.ascontiguousarray(values[:, columns])
+    profile_values = np.ascontiguousarray(values[:, profile_columns])
+    point_psd = np.ascontiguousarray(psd[:, columns])
+    for array in (point_values, profile_values, point_psd, profile_x):
+        array.setflags(write=False)
+    return RideComfort(names=tuple(names), units=("m/s^2",) * len(names), values=point_values,
+                       places=tuple(places), positions=tuple(xs),
+                       seat_position=(params.seat_position if model.seat_dof is not None
+                                      else None), measures=MEASURES,
+                       measure_units=MEASURE_UNITS, methods=dict(MEASURE_METHODS),
+                       profile_positions=profile_x, profile_values=profile_values,
+                       frequencies_hz=f, psd_per_hz=point_psd, speed=v, in_phase=in_phase,
+                       spectrum_name=response.spectrum_name, band_hz=response.band_hz)
+
+
+@dataclass(frozen=True, eq=False)
+class ComfortSpeedStudy(ResponseResult):
+    """Comfort indices against speed, for one or several tracks.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The outputs evaluated (as :attr:`RideComfort.names`).
+    units : tuple of str
+        Their acceleration unit.
+    values : ndarray, shape (n_track, n_speed, n_measure, n_out)
+        Every measure at every output, speed and track [measure units].
+    places : tuple of str
+        What each output is (as :attr:`RideComfort.places`).
+    tracks : tuple of str
+        The spectra's names, first axis of ``values``.
+    speeds : ndarray, shape (n_speed,)
+        Speeds [m/s], second axis of ``values``, increasing.
+    measures : tuple of str
+        :data:`MEASURES`, third axis.
+    measure_units : tuple of str
+        :data:`MEASURE_UNITS`.
+    """
+
+    places: tuple[str, ...]
+    tracks: tuple[str, ...]
+    speeds: NDArray[np.float64] = field(repr=False)
+    measures: tuple[str, ...]
+    measure_units: tuple[str, ...]
+
+    _plot_function: ClassVar[str] = "comfort_speed_plot"
+
+    def measure(self, measure: str) -> NDArray[np.float64]:
+        """One measure at every track, speed and output.
+
+        Parameters
+        ----------
+        measure : str
+            One of :data:`MEASURES`.
+
+        Returns
+        -------
+        ndarray, shape (n_track, n_speed, n_out)
+        """
+        return self.values[:, :, _measure_index(measure)]
+
+
+@small_blas(size=model_dofs)
+def comfort_against_speed(model: CoachModel,
+                          spectra: TrackSpectrum | str | Sequence[TrackSpectrum | str]
+                          | Mapping[str, TrackSpectrum], *, speeds: ArrayLike,
+                          positions: ArrayLike | None = None, in_phase: bool = False,
+                          modes: ModesArgument = None) -> ComfortSpeedStudy:
+    """The comfort indices over a list of speeds, for one or several tracks.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The coach.
+    spectra : TrackSpectrum, str, or a sequence of them
+        Track spectra or their names.
+    speeds : array_like
+        Running speeds [m/s], each within the model's range, distinct.
+    positions : array_like, optional
+        Further floor positions [m], as in :func:`ride_comfort`.
+    in_phase : bool, optional
+        All axles in phase. Default False.
+    modes : DampedModes, or a tuple holding it, or None, optional
+        Precomputed damped modes (computed once here otherwise).
+
+    Returns
+    -------
+    ComfortSpeedStudy
+    """
+    model = check_model(model)
+    if isinstance(spectra, TrackSpectrum | str):
+        spectra = [spectra]
+    if isinstance(spectra, Mapping):
+        spectra = list(spectra.values())
+    cases = [track_spectrum(s) if isinstance(s, str) else s for s in spectra]
+    if not cases:
+        raise ParameterError("spectra", spectra, "at least one track spectrum")
+    try:
+        raw = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        raise ParameterError("speeds", speeds, "a list of running speeds [m/s]") from None
+    if raw.ndim != 1 or raw.size == 0 or np.unique(raw).size != raw.size:
+        raise ParameterError("speeds", speeds, "a non-empty list of distinct speeds [m/s]")
+    v = np.sort([check_speed(s, name="speeds") for s in raw])
+    damped = select_modes(model, modes, damped=True)
+    results = [[ride_comfort(model, s, speed=float(speed), positions=positions,
+                             profile_points=2, in_phase=in_phase, modes=damped)
+                for speed in v] for s in cases]
+    first = results[0][0]
+    values = np.array([[r.values for r in row] for row in results])
+    values.setflags(write=False)
+    v.setflags(write=False)
+    return ComfortSpeedStudy(names=first.names, units=first.units, values=values,
+                             places=first.places,
+                             tracks=tuple(row[0].spectrum_name for row in results),
+                             speeds=v, measures=MEASURES, measure_units=MEASURE_UNITS)

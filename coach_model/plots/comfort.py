@@ -1,0 +1,207 @@
+"""Plots of ride comfort (plotly figures, returned and never shown).
+
+What is drawn is what the result holds: the profile of each index along the body
+(:meth:`~coach_model.comfort.RideComfort.profile`), the indices against speed
+(:class:`~coach_model.comfort.ComfortSpeedStudy`), and the weighted against the unweighted
+acceleration spectra (the weighting's ``|W(f)|^2`` times the result's own PSD).
+
+Requires plotly (``pip install coach_model[notebooks]``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import plotly.graph_objects as go
+
+from ..comfort.ride import MEASURE_UNITS, MEASURES, ComfortSpeedStudy, RideComfort
+from ..comfort.weightings import WEIGHTING_NAMES, weighting_magnitude
+from ..errors import ParameterError
+from ..tables import select_outputs
+from .response import _COLOURS, _DASHES, KMH_PER_MS, _add, _axes, _figure, _speed_text
+
+__all__ = ["comfort_profile_plot", "comfort_speed_plot", "weighted_spectrum_plot"]
+
+#: Measures drawn by default, one panel each.
+DEFAULT_PROFILE_MEASURES = ("a_wb", "n_mv_z", "sperling_wz")
+
+_TITLES = {
+    "rms": "unweighted r.m.s. [m/s^2]",
+    "a_wb": "a_w, Wb [m/s^2]",
+    "a_wk": "a_w, Wk [m/s^2]",
+    "n_mv_z": "N_MV,z (estimate) [-]",
+    "n_mv_z_mean": "6 a_wb [-]",
+    "sperling_wz": "Sperling Wz [-]",
+}
+
+
+def _measures(measures: Any) -> list[str]:
+    allowed = f"one measure or a non-empty sequence of distinct measures among {list(MEASURES)}"
+    if isinstance(measures, str):
+        measures = [measures]
+    if not isinstance(measures, Sequence) or not measures or len(set(measures)) != len(measures):
+        raise ParameterError("measures", measures, allowed)
+    for m in measures:
+        if m not in MEASURES:
+            raise ParameterError("measures", m, allowed)
+    return list(measures)
+
+
+def comfort_profile_plot(comfort: RideComfort, *,
+                         measures: Sequence[str] | str = DEFAULT_PROFILE_MEASURES) -> go.Figure:
+    """Comfort indices along the body, with the measuring points and the seat marked.
+
+    Parameters
+    ----------
+    comfort : RideComfort
+        From :func:`coach_model.comfort.ride_comfort`.
+    measures : str or sequence of str, optional
+        Measures to draw, one panel each (:data:`coach_model.comfort.MEASURES`). Default
+        ``("a_wb", "n_mv_z", "sperling_wz")``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Per measure: a line ``comfort.profile(m)`` against ``comfort.profile_positions`` [m], the
+        floor points of ``comfort.names`` as markers at their positions, and the seat (when
+        evaluated) as a diamond at the seat's position.
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``comfort`` or ``measures``.
+    """
+    if not isinstance(comfort, RideComfort):
+        raise ParameterError("comfort", type(comfort).__name__,
+                             "a RideComfort (coach_model.comfort.ride_comfort)")
+    chosen = _measures(measures)
+    n = len(chosen)
+    figure = _figure(n)
+    floor = [k for k, x in enumerate(comfort.positions) if x is not None]
+    seat = [k for k, x in enumerate(comfort.positions) if x is None]
+    for row, m in enumerate(chosen, start=1):
+        colour = _COLOURS[(row - 1) % len(_COLOURS)]
+        _add(figure, go.Scatter(x=comfort.profile_positions, y=comfort.profile(m), mode="lines",
+                                name=f"{m} along the floor", line={"color": colour},
+                                legendgroup=m), row, n)
+        values = comfort.measure(m)
+        _add(figure, go.Scatter(x=[comfort.positions[k] for k in floor],
+                                y=[values[k] for k in floor], mode="markers+text",
+                                text=[comfort.places[k] for k in floor], textposition="top center",
+                                name=f"{m} at the measuring points",
+                                marker={"color": colour, "size": 9}, legendgroup=m), row, n)
+        if seat:
+            x_seat = float(comfort.seat_position)
+            _add(figure, go.Scatter(x=[x_seat], y=[values[seat[0]]], mode="markers",
+                                    name=f"{m} at the seat (x = {x_seat:g} m)",
+                                    marker={"color": colour, "size": 12, "symbol": "diamond"},
+                                    legendgroup=m), row, n)
+    _axes(figure, n, x_title="position along the body from the leading end [m]",
+          y_titles=[_TITLES[m] for m in chosen], log_x=False, log_y=False)
+    phase = ", axles in phase" if comfort.in_phase else ""
+    figure.update_layout(title={"text": f"Comfort along the body, {comfort.spectrum_name}, "
+                                        f"{_speed_text(comfort.speed)}{phase}; band "
+                                        f"{comfort.band_hz[0]:.3g} to {comfort.band_hz[1]:.3g} Hz"},
+                         legend={"title": {"text": "measure"}})
+    return figure
+
+
+def comfort_speed_plot(study: ComfortSpeedStudy, *, measure: str = "n_mv_z",
+                       outputs: Sequence[str] | str | None = None) -> go.Figure:
+    """One comfort index against running speed, one line per (track, output).
+
+    Parameters
+    ----------
+    study : ComfortSpeedStudy
+        From :func:`coach_model.comfort.comfort_against_speed`.
+    measure : str, optional
+        One of :data:`coach_model.comfort.MEASURES`; default "n_mv_z".
+    outputs : str or sequence of str, optional
+        Outputs to draw, among ``study.names``. Default: all.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        x ``study.speeds`` [m/s] (ticks also in km/h), y ``study.measure(measure)[t, :, k]``;
+        colour per output, line style per track.
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``study``, ``measure`` or ``outputs``.
+    """
+    if not isinstance(study, ComfortSpeedStudy):
+        raise ParameterError("study", type(study).__name__,
+                             "a ComfortSpeedStudy (coach_model.comfort.comfort_against_speed)")
+    m = _measures(measure)[0]
+    chosen = select_outputs(study.names, outputs)
+    values = study.measure(m)
+    figure = _figure(1)
+    for j, track in enumerate(study.tracks):
+        for i, name in enumerate(chosen):
+            k = study.names.index(name)
+            figure.add_trace(go.Scatter(
+                x=study.speeds, y=values[j, :, k], mode="lines+markers",
+                name=f"{study.places[k]}, {track}",
+                line={"color": _COLOURS[i % len(_COLOURS)], "dash": _DASHES[j % len(_DASHES)]}))
+    _axes(figure, 1, x_title="speed [m/s] (and km/h)", y_titles=[_TITLES[m]], log_x=False,
+          log_y=False)
+    figure.update_xaxes(tickmode="array", tickvals=list(study.speeds),
+                        ticktext=[f"{v:g}<br>{KMH_PER_MS * v:.0f} km/h" for v in study.speeds])
+    unit = MEASURE_UNITS[MEASURES.index(m)]
+    figure.update_layout(title={"text": f"{m} [{unit}] against speed"},
+                         legend={"title": {"text": "place, track"}})
+    return figure
+
+
+def weighted_spectrum_plot(comfort: RideComfort, *, outputs: Sequence[str] | str | None = None,
+                           weighting: str = "Wb") -> go.Figure:
+    """Weighted against unweighted acceleration PSDs of the comfort result's outputs.
+
+    Parameters
+    ----------
+    comfort : RideComfort
+        From :func:`coach_model.comfort.ride_comfort`.
+    outputs : str or sequence of str, optional
+        Outputs to draw, among ``comfort.names``. Default: all.
+    weighting : str, optional
+        The weighting (``coach_model.comfort.WEIGHTING_NAMES``); default "Wb".
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Per output two lines over ``comfort.frequencies_hz`` [Hz] (log-log): the unweighted PSD
+        ``comfort.psd_per_hz`` (solid) and ``|W(f)|^2`` times it (dashed)
+        [(m/s^2)^2/Hz].
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``comfort``, ``outputs`` or ``weighting``.
+    """
+    if not isinstance(comfort, RideComfort):
+        raise ParameterError("comfort", type(comfort).__name__,
+                             "a RideComfort (coach_model.comfort.ride_comfort)")
+    if weighting not in WEIGHTING_NAMES:
+        raise ParameterError("weighting", weighting, f"one of {', '.join(WEIGHTING_NAMES)}")
+    chosen = select_outputs(comfort.names, outputs)
+    f = comfort.frequencies_hz
+    gain = weighting_magnitude(weighting, f) ** 2
+    figure = _figure(1)
+    for i, name in enumerate(chosen):
+        k = comfort.names.index(name)
+        colour = _COLOURS[i % len(_COLOURS)]
+        psd = comfort.psd_per_hz[:, k]
+        figure.add_trace(go.Scatter(x=f, y=psd, mode="lines", name=f"{comfort.places[k]}",
+                                    line={"color": colour}))
+        figure.add_trace(go.Scatter(x=f, y=gain * psd, mode="lines",
+                                    name=f"{comfort.places[k]}, {weighting}-weighted",
+                                    line={"color": colour, "dash": "dash"}))
+    _axes(figure, 1, x_title="frequency [Hz]",
+          y_titles=["one-sided acceleration PSD [(m/s^2)^2/Hz]"], log_x=True, log_y=True)
+    figure.update_layout(title={"text": f"Acceleration spectra, unweighted and {weighting}-"
+                                        f"weighted, {comfort.spectrum_name}, "
+                                        f"{_speed_text(comfort.speed)}"},
+                         legend={"title": {"text": "place"}})
+    return figure
