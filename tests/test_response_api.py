@@ -80,7 +80,7 @@ def _all_results(model):
     modes = (damped_modes(model), undamped_modes(model))
     t = np.linspace(0.0, 1.0, 201)
     realisation = profile_realisation(FRASpectrum(4), length=200.0, spacing=0.25, rng=1,
-                                      wavelength_min=2.0, wavelength_max=50.0)
+                                      wavelength_range=(2.0, 50.0))
     return {
         "frequency": response.frequency_response(model, [1.0, 2.0], speed=30.0, modes=modes),
         "random": response.random_response(model, FRASpectrum(4), speed=30.0, modes=modes),

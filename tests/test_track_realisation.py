@@ -45,8 +45,7 @@ def quad_band(f, lo, hi):
 
 
 def realise(spectrum=None, **kw):
-    options = {"length": 500.0, "spacing": 0.25, "rng": 7, "wavelength_min": 1.0,
-               "wavelength_max": 80.0}
+    options = {"length": 500.0, "spacing": 0.25, "rng": 7, "wavelength_range": (1.0, 80.0)}
     options.update(kw)
     return profile_realisation(spectrum or FRASpectrum(4), **options)
 
@@ -56,7 +55,7 @@ def realise(spectrum=None, **kw):
 @pytest.mark.parametrize(("lam_min", "lam_max", "length"), [(1.0, 80.0, 500.0),
                                                             (1.3, 77.7, 333.0)])
 def test_mean_square_equals_the_band_integral(spectrum, formula, lam_min, lam_max, length):
-    r = realise(spectrum, wavelength_min=lam_min, wavelength_max=lam_max, length=length,
+    r = realise(spectrum, wavelength_range=(lam_min, lam_max), length=length,
                 spacing=length / 2000)
     expected = quad_band(formula, 2 * math.pi / lam_max, 2 * math.pi / lam_min)
     assert np.mean(r.profile**2) == pytest.approx(expected, rel=1e-10)
@@ -68,15 +67,15 @@ def test_mean_square_equals_the_band_integral(spectrum, formula, lam_min, lam_ma
 def test_mean_square_exact_for_the_generic_quadrature_path():
     wavelengths = np.geomspace(0.5, 100.0, 30)
     table = TabulatedSpectrum(wavelengths, fra4(2 * math.pi / wavelengths))
-    r = realise(table, wavelength_min=1.0, wavelength_max=50.0)
-    expected = table.variance(wavelength_min=1.0, wavelength_max=50.0)
+    r = realise(table, wavelength_range=(1.0, 50.0))
+    expected = table.variance(wavelength_range=(1.0, 50.0))
     assert np.mean(r.profile**2) == pytest.approx(expected, rel=1e-10)
     # and the table reproduces the analytic variance to its interpolation error
     assert expected == pytest.approx(quad_band(fra4, 2 * math.pi / 50, 2 * math.pi), rel=0.01)
 
 
 def test_harmonics_lie_in_the_band_on_the_record_grid():
-    r = realise(length=400.0, spacing=0.2, wavelength_min=1.1, wavelength_max=75.0)
+    r = realise(length=400.0, spacing=0.2, wavelength_range=(1.1, 75.0))
     d_omega = 2 * math.pi / 400.0
     k = r.wavenumbers / d_omega
     np.testing.assert_allclose(k, np.round(k), atol=1e-9)
@@ -87,7 +86,7 @@ def test_harmonics_lie_in_the_band_on_the_record_grid():
 
 
 def test_line_power_of_each_harmonic_is_its_bin_integral():
-    r = realise(length=200.0, spacing=0.25, wavelength_min=2.0, wavelength_max=50.0)
+    r = realise(length=200.0, spacing=0.25, wavelength_range=(2.0, 50.0))
     n = r.profile.size
     spectrum = np.fft.rfft(r.profile) / n
     d_omega = 2 * math.pi / 200.0
@@ -110,7 +109,7 @@ def test_welch_psd_of_long_records_matches_the_target():
     g_mean = 0.0
     for _ in range(6):
         r = profile_realisation(GermanSpectrum("low"), length=4000.0, spacing=0.25, rng=rng,
-                                wavelength_min=1.0, wavelength_max=200.0)
+                                wavelength_range=(1.0, 200.0))
         n_cycles, g = scipy.signal.welch(r.profile, fs=1 / r.spacing, nperseg=4096)
         g_mean = g_mean + g / 6
     omega, s = 2 * math.pi * n_cycles, g_mean / (2 * math.pi)  # per (cycle/m) -> per (rad/m)
@@ -135,13 +134,12 @@ def test_rayleigh_amplitudes_mean_square_in_expectation():
     squares, bins = [], None
     for _ in range(200):
         r = profile_realisation(spectrum, length=120.0, spacing=0.5, rng=rng,
-                                wavelength_min=2.0, wavelength_max=40.0, random_amplitudes=True)
+                                wavelength_range=(2.0, 40.0), random_amplitudes=True)
         squares.append(np.mean(r.profile**2))
         bins = r.band_variance
     # each realisation's mean square is a sum of independent exponentials with means I_k;
     # its standard deviation is sqrt(sum I_k^2); the ensemble mean's is that / sqrt(200)
-    deterministic = realise(spectrum, length=120.0, spacing=0.5, wavelength_min=2.0,
-                            wavelength_max=40.0)
+    deterministic = realise(spectrum, length=120.0, spacing=0.5, wavelength_range=(2.0, 40.0))
     per_bin = 0.5 * deterministic.amplitudes**2
     sigma_mean = math.sqrt(np.sum(per_bin**2) / 200)
     assert bins == pytest.approx(expected, rel=1e-10)
@@ -215,7 +213,7 @@ def test_axle_inputs_are_pure_delays_and_velocity_is_the_time_derivative():
 
 
 def test_white_noise_displacement_realises_its_variance():
-    r = realise(WhiteNoiseSpectrum(1e-8), wavelength_min=2.0, wavelength_max=20.0)
+    r = realise(WhiteNoiseSpectrum(1e-8), wavelength_range=(2.0, 20.0))
     assert np.mean(r.profile**2) == pytest.approx(1e-8 * (2 * math.pi / 2.0 - 2 * math.pi / 20.0),
                                                   rel=1e-10)
 
@@ -224,12 +222,15 @@ def test_white_noise_displacement_realises_its_variance():
     ({"spacing": 0.3}, "spacing"),                           # 500 / 0.3 is not an integer
     ({"spacing": 0.0}, "spacing"),
     ({"length": -1.0}, "length"),
-    ({"wavelength_max": 600.0}, "wavelength_max"),            # longer than the record
-    ({"wavelength_max": 0.5}, "wavelength_max"),              # below wavelength_min
-    ({"wavelength_min": 0.4}, "spacing"),                     # above Nyquist at spacing 0.25
-    ({"wavelength_min": 0.0}, "wavelength_min"),
-    ({"wavelength_min": 40.0, "wavelength_max": 41.0, "length": 60.0, "spacing": 0.5},
-     "length"),                                                # no harmonic in the band
+    ({"wavelength_range": (1.0, 600.0)}, "wavelength_range"),  # longer than the record
+    ({"wavelength_range": (1.0, 0.5)}, "wavelength_range"),    # longest below shortest
+    ({"wavelength_range": (0.4, 80.0)}, "spacing"),            # above Nyquist at spacing 0.25
+    ({"wavelength_range": (0.0, 80.0)}, "wavelength_range"),
+    ({"wavelength_range": (1.0, np.inf)}, "wavelength_range"),  # a record holds no inf
+    ({"wavelength_range": 80.0}, "wavelength_range"),
+    ({"wavelength_range": (40.0, 41.0), "length": 60.0, "spacing": 0.5},
+     "length"),                                                 # no harmonic in the band
+    ({"wavelength_range": None}, "wavelength_range"),  # German: no finite stated validity
     ({"rng": None}, "rng"),
     ({"rng": -1}, "rng"),
     ({"rng": True}, "rng"),
@@ -237,7 +238,8 @@ def test_white_noise_displacement_realises_its_variance():
 ])
 def test_bad_realisation_input(changes, key):
     with pytest.raises(ParameterError) as info:
-        realise(**changes)
+        spectrum = GermanSpectrum("low") if changes.get("wavelength_range", 1) is None else None
+        realise(spectrum, **changes)
     assert info.value.key == key
 
 
@@ -246,8 +248,7 @@ def test_force_white_noise_cannot_be_realised():
         realise(WhiteNoiseSpectrum(1.0, kind="force"))
     assert info.value.key == "kind"
     with pytest.raises(ParameterError) as info:
-        profile_realisation("FRA1", length=10.0, spacing=0.5, rng=1, wavelength_min=2.0,
-                            wavelength_max=5.0)
+        profile_realisation("FRA1", length=10.0, spacing=0.5, rng=1, wavelength_range=(2.0, 5.0))
     assert info.value.key == "spectrum"
 
 
@@ -274,7 +275,7 @@ def test_fast_uniform_grid_evaluation_equals_the_direct_harmonic_sum():
     from coach_model.track import GermanSpectrum, axle_inputs, profile_realisation
 
     realisation = profile_realisation(GermanSpectrum("high"), length=1000.0, spacing=0.25,
-                                      rng=5, wavelength_min=2.0, wavelength_max=100.0)
+                                      rng=5, wavelength_range=(2.0, 100.0))
     axles = np.array([1.72, 4.28, 20.72, 23.28])
     speed = 37.0
     time = np.arange(0.0, 60.0, 0.003)  # runs past one period of the track (27 s)
@@ -287,3 +288,8 @@ def test_fast_uniform_grid_evaluation_equals_the_direct_harmonic_sum():
                                atol=1e-11 * scale)
     np.testing.assert_allclose(u_dot[pick], speed * realisation.slope(positions), rtol=0,
                                atol=1e-11 * np.max(np.abs(u_dot)))
+
+
+def test_default_band_is_the_spectrum_stated_validity():
+    r = profile_realisation(FRASpectrum(4), length=1524.0, spacing=0.254, rng=3)
+    assert r.wavelength_range == FRASpectrum(4).wavelength_range

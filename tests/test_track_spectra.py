@@ -99,7 +99,7 @@ def test_german_high_over_low_is_the_roughness_ratio():
     ("FRA1", 18.2), ("FRA4", 12.1), ("FRA6", 3.05), ("german_low", 2.07), ("german_high", 3.39),
 ])
 def test_reference_standard_deviations_1_to_80_m(name, sigma_mm):
-    sigma = track_spectrum(name).standard_deviation(wavelength_min=1.0, wavelength_max=80.0)
+    sigma = track_spectrum(name).standard_deviation(wavelength_range=(1.0, 80.0))
     assert sigma * 1e3 == pytest.approx(sigma_mm, rel=0.01)
 
 
@@ -108,10 +108,10 @@ def test_reference_standard_deviations_1_to_80_m(name, sigma_mm):
 def test_closed_form_variance_against_quadrature(lam_min, lam_max):
     lo, hi = 2 * math.pi / lam_max, 2 * math.pi / lam_min
     for cls in (1, 5):
-        assert FRASpectrum(cls).variance(wavelength_min=lam_min, wavelength_max=lam_max) == \
+        assert FRASpectrum(cls).variance(wavelength_range=(lam_min, lam_max)) == \
             pytest.approx(quad_band(lambda o, c=cls: fra_by_hand(o, c), lo, hi), rel=1e-10)
     for level in ("low", "high"):
-        assert GermanSpectrum(level).variance(wavelength_min=lam_min, wavelength_max=lam_max) \
+        assert GermanSpectrum(level).variance(wavelength_range=(lam_min, lam_max)) \
             == pytest.approx(quad_band(lambda o, lv=level: german_by_hand(o, lv), lo, hi),
                              rel=1e-10)
 
@@ -123,21 +123,20 @@ def test_band_integrals_closed_form_agree_with_the_generic_quadrature():
         numeric = TrackSpectrum._band_integrals(spectrum, edges)
         np.testing.assert_allclose(spectrum.band_integrals(edges), numeric, rtol=1e-10)
         assert spectrum.band_integrals(edges).sum() == pytest.approx(
-            spectrum.variance(wavelength_min=2 * math.pi / 8.0,
-                              wavelength_max=2 * math.pi / 0.05), rel=1e-12)
+            spectrum.variance(wavelength_range=(2 * math.pi / 8.0, 2 * math.pi / 0.05)), rel=1e-12)
 
 
 def test_german_total_variance_is_finite_and_matches_quadrature():
     expected = scipy.integrate.quad(lambda o: german_by_hand(o, "high"), 0.0, 2 * math.pi,
                                     points=[0.0206, 0.8246], epsrel=1e-12, limit=200)[0]
-    got = GermanSpectrum("high").variance(wavelength_min=1.0, wavelength_max=math.inf)
+    got = GermanSpectrum("high").variance(wavelength_range=(1.0, math.inf))
     assert got == pytest.approx(expected, rel=1e-10)
 
 
 def test_fra_variance_to_infinite_wavelength_is_refused():
     with pytest.raises(ParameterError) as info:
-        FRASpectrum(1).variance(wavelength_min=1.0, wavelength_max=math.inf)
-    assert info.value.key == "wavelength_max"
+        FRASpectrum(1).variance(wavelength_range=(1.0, math.inf))
+    assert info.value.key == "wavelength_range"
 
 
 @pytest.mark.parametrize("speed", [10.0, 83.3])
@@ -288,11 +287,11 @@ def test_bad_german_level():
 
 def test_bad_variance_band():
     with pytest.raises(ParameterError) as info:
-        FRASpectrum(1).variance(wavelength_min=10.0, wavelength_max=5.0)
-    assert info.value.key == "wavelength_max"
+        FRASpectrum(1).variance(wavelength_range=(10.0, 5.0))
+    assert info.value.key == "wavelength_range"
     with pytest.raises(ParameterError) as info:
-        FRASpectrum(1).variance(wavelength_min=0.0, wavelength_max=5.0)
-    assert info.value.key == "wavelength_min"
+        FRASpectrum(1).variance(wavelength_range=(0.0, 5.0))
+    assert info.value.key == "wavelength_range"
 
 
 def test_factory_names():
@@ -395,7 +394,7 @@ def test_white_noise_displacement():
     spectrum = WhiteNoiseSpectrum(2.5e-7)
     np.testing.assert_allclose(spectrum.spatial_psd([0.1, 7.0]), 2.5e-7)
     np.testing.assert_allclose(spectrum.temporal_psd([1.0, 100.0], speed=50.0), 2.5e-7 / 50.0)
-    assert spectrum.variance(wavelength_min=1.0, wavelength_max=10.0) == pytest.approx(
+    assert spectrum.variance(wavelength_range=(1.0, 10.0)) == pytest.approx(
         2.5e-7 * (2 * math.pi / 1.0 - 2 * math.pi / 10.0), rel=1e-13)
 
 
@@ -407,7 +406,7 @@ def test_white_noise_force_is_temporal_only():
         spectrum.spatial_psd(1.0)
     assert info.value.key == "kind"
     with pytest.raises(ParameterError):
-        spectrum.variance(wavelength_min=1.0, wavelength_max=10.0)
+        spectrum.variance(wavelength_range=(1.0, 10.0))
     for bad in ({"level": 0.0}, {"level": 1.0, "kind": "velocity"}):
         with pytest.raises(ParameterError):
             WhiteNoiseSpectrum(**bad)
@@ -437,11 +436,11 @@ def test_tabulated_power_law_is_exact_between_points_and_in_its_variance():
     np.testing.assert_allclose(table.spatial_psd(q), c * q**p, rtol=1e-12)
     lo, hi = 2 * math.pi / 40.0, 2 * math.pi / 3.0
     exact = c * (lo ** (p + 1) - hi ** (p + 1)) / -(p + 1)
-    assert table.variance(wavelength_min=3.0, wavelength_max=40.0) == pytest.approx(exact,
+    assert table.variance(wavelength_range=(3.0, 40.0)) == pytest.approx(exact,
                                                                                     rel=1e-12)
     # a slope of -1 (the logarithmic case)
     table1 = TabulatedSpectrum(wavelengths, c / omega)
-    assert table1.variance(wavelength_min=3.0, wavelength_max=40.0) == pytest.approx(
+    assert table1.variance(wavelength_range=(3.0, 40.0)) == pytest.approx(
         c * math.log(hi / lo), rel=1e-12)
 
 
@@ -468,9 +467,9 @@ def test_tabulated_refuses_extrapolation_unless_asked():
         table.spatial_psd(2 * math.pi / 1.0)
     assert info.value.key == "wavenumber"
     with pytest.raises(ParameterError):
-        table.variance(wavelength_min=1.0, wavelength_max=10.0)
+        table.variance(wavelength_range=(1.0, 10.0))
     with pytest.raises(ParameterError):
-        table.variance(wavelength_min=2.0, wavelength_max=math.inf)
+        table.variance(wavelength_range=(2.0, math.inf))
     extended = TabulatedSpectrum(wavelengths, values, extrapolate=True)
     q = np.array([2 * math.pi / 200.0, 2 * math.pi / 0.5])
     np.testing.assert_allclose(extended.spatial_psd(q), 1e-6 * q**-2.0, rtol=1e-12)

@@ -38,6 +38,7 @@ from ..response.random import RandomResponse
 from ..response.time_response import TimeResponse
 from ..tables import common_outputs, random_cases, select_outputs
 from ..track.spectra import TrackSpectrum
+from ..validation import check_bool
 
 __all__ = [
     "KMH_PER_MS",
@@ -83,12 +84,6 @@ def squared_unit(unit: str) -> str:
 
 def _speed_text(speed: float) -> str:
     return f"v = {speed:g} m/s ({KMH_PER_MS * speed:.0f} km/h)"
-
-
-def _check_bool(key: str, value: Any) -> bool:
-    if not isinstance(value, bool | np.bool_):
-        raise ParameterError(key, value, "True or False")
-    return bool(value)
 
 
 def _panels(units: Sequence[str]) -> tuple[list[str], list[int]]:
@@ -164,8 +159,8 @@ def frequency_response_plot(fr: FrequencyResponse, *,
                              "a FrequencyResponse (coach_model.response.frequency_response)")
     if quantity not in ("magnitude", "phase"):
         raise ParameterError("quantity", quantity, "'magnitude' or 'phase'")
-    log_x = _check_bool("log_x", log_x)
-    log_y = (quantity == "magnitude") if log_y is None else _check_bool("log_y", log_y)
+    log_x = check_bool("log_x", log_x)
+    log_y = (quantity == "magnitude") if log_y is None else check_bool("log_y", log_y)
     chosen = select_outputs(fr.names, outputs)
     columns = [fr.names.index(name) for name in chosen]
     units = [fr.units[k] for k in columns]
@@ -246,7 +241,7 @@ def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
     cases = random_cases(responses)
     if per not in ("hz", "rad/s"):
         raise ParameterError("per", per, "'hz' (unit^2/Hz) or 'rad/s' (unit^2/(rad/s))")
-    log_x, log_y = _check_bool("log_x", log_x), _check_bool("log_y", log_y)
+    log_x, log_y = check_bool("log_x", log_x), check_bool("log_y", log_y)
     chosen = common_outputs(cases, outputs)
     first = next(iter(cases.values()))
     distinct, rows = _panels([first.unit(name) for name in chosen])
@@ -441,7 +436,7 @@ def time_history_plot(response: TimeResponse, *, outputs: Sequence[str] | str | 
     if not isinstance(response, TimeResponse):
         raise ParameterError("response", type(response).__name__,
                              "a TimeResponse or HarmonicResponse (coach_model.response)")
-    show_track = _check_bool("show_track", show_track)
+    show_track = check_bool("show_track", show_track)
     series: list[tuple[str, str, NDArray[np.float64]]] = [
         (name, response.unit(name), response[name])
         for name in select_outputs(response.names, outputs)]

@@ -50,10 +50,10 @@ Mean square
   ``2 pi / tau_max`` and a Cauchy density of 40 points around each damped pole), agreeing with
   adaptive quadrature to about 1e-7 relative. The band is the intersection of
   ``frequency_range_hz`` (default 0.1 to 100 Hz, the ride-comfort band) with the spectrum's
-  wavelength band at the speed, ``v / wavelength_max <= f <= v / wavelength_min`` (default: the
-  spectrum's stated validity, e.g. 1.524 to 304.8 m for the FRA classes); it is reported in
-  ``band_hz``. With an explicit ``frequencies_hz`` the quadrature (Simpson) runs on that grid
-  instead, and ``band_hz`` is its first and last frequency.
+  wavelength band at the speed, ``v / longest <= f <= v / shortest`` of ``wavelength_range``
+  (default: the spectrum's stated validity, e.g. 1.524 to 304.8 m for the FRA classes); it is
+  reported in ``band_hz``. With an explicit ``frequencies_hz`` the quadrature (Simpson) runs on
+  that grid instead, and ``band_hz`` is its first and last frequency.
 """
 
 from __future__ import annotations

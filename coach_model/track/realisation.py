@@ -4,8 +4,8 @@ Method (random-phase sum of cosines on an exact grid)
 ------------------------------------------------------
 The record has length ``L`` [m]; its harmonics are ``Omega_k = k dOmega`` with
 ``dOmega = 2 pi / L`` [rad/m] (integer ``k``), so every harmonic completes whole periods over the
-record. The wavelength band ``[wavelength_min, wavelength_max]`` is the wavenumber band
-``[Omega_lo, Omega_hi] = [2 pi / wavelength_max, 2 pi / wavelength_min]``; the harmonics inside
+record. The wavelength band ``wavelength_range = (shortest, longest)`` is the wavenumber band
+``[Omega_lo, Omega_hi] = [2 pi / longest, 2 pi / shortest]``; the harmonics inside
 it are ``k = ceil(Omega_lo / dOmega) ... floor(Omega_hi / dOmega)``. The band is tiled by one bin
 per harmonic (edges half-way between harmonics, the outer edges at the band's ends) and
 
@@ -34,8 +34,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..validation import real_number
-from .spectra import TrackSpectrum
+from ..validation import check_speed, real_number
+from .spectra import TrackSpectrum, wavelength_band
 
 __all__ = [
     "AxleInputs",
@@ -62,8 +62,8 @@ class ProfileRealisation:
         Record length L, also the period of the profile [m].
     spacing : float
         Sample spacing of :attr:`positions` [m].
-    wavelength_min, wavelength_max : float
-        The band realised [m].
+    wavelength_range : (float, float)
+        The band realised, (shortest, longest) wavelength [m].
     wavenumbers : ndarray, shape (K,)
         Harmonic wavenumbers ``Omega_k = 2 pi k / L`` [rad/m], increasing.
     amplitudes : ndarray, shape (K,)
@@ -81,8 +81,7 @@ class ProfileRealisation:
     spectrum: TrackSpectrum
     length: float
     spacing: float
-    wavelength_min: float
-    wavelength_max: float
+    wavelength_range: tuple[float, float]
     wavenumbers: NDArray[np.float64] = field(repr=False)
     amplitudes: NDArray[np.float64] = field(repr=False)
     phases: NDArray[np.float64] = field(repr=False)
@@ -172,10 +171,6 @@ class ProfileRealisation:
         return self._harmonic_sum(x, derivative=True)
 
 
-def _positive(key: str, value: object, unit: str) -> float:
-    return real_number(key, value, unit=unit, positive=True)
-
-
 def _generator(rng: object) -> np.random.Generator:
     if isinstance(rng, np.random.Generator):
         return rng
@@ -190,8 +185,7 @@ def profile_realisation(
     length: float,
     spacing: float,
     rng: np.random.Generator | int,
-    wavelength_min: float,
-    wavelength_max: float,
+    wavelength_range: tuple[float, float] | None = None,
     random_amplitudes: bool = False,
 ) -> ProfileRealisation:
     """A seeded, band-limited realisation of a track profile (see the module docstring).
@@ -207,11 +201,10 @@ def profile_realisation(
     rng : numpy.random.Generator or int
         The caller's generator (used, not reseeded), or a seed for
         ``numpy.random.default_rng``. No global state is touched.
-    wavelength_min : float
-        Shortest wavelength realised [m], > 0; the highest harmonic must lie below the
-        Nyquist wavenumber ``pi / spacing``.
-    wavelength_max : float
-        Longest wavelength realised [m], ``wavelength_min < wavelength_max <= length``.
+    wavelength_range : (float, float), optional
+        (shortest, longest) wavelength realised [m]: ``0 < shortest < longest <= length``, the
+        highest harmonic below the Nyquist wavenumber ``pi / spacing``. Default: the
+        spectrum's stated validity (``spectrum.wavelength_range``), which must then be finite.
     random_amplitudes : bool
         False (default): deterministic amplitudes, exact variance in every realisation.
         True: Rayleigh amplitudes (a Gaussian profile), exact variance in expectation.
@@ -228,27 +221,25 @@ def profile_realisation(
     """
     if not isinstance(spectrum, TrackSpectrum):
         raise ParameterError("spectrum", spectrum, "a coach_model.track.TrackSpectrum")
-    length = _positive("length", length, "m")
-    spacing = _positive("spacing", spacing, "m")
+    length = real_number("length", length, unit="m", positive=True)
+    spacing = real_number("spacing", spacing, unit="m", positive=True)
     n_samples = round(length / spacing)
     if n_samples < 2 or abs(n_samples * spacing - length) > 1e-9 * length:
         raise ParameterError("spacing", spacing,
                              f"a divisor of length = {length!r} m into an integer number "
                              ">= 2 of steps [m]")
-    lam_min = _positive("wavelength_min", wavelength_min, "m")
-    lam_max = _positive("wavelength_max", wavelength_max, "m")
-    if not lam_max > lam_min:
-        raise ParameterError("wavelength_max", wavelength_max,
-                             f"> wavelength_min = {lam_min!r} [m]")
+    band = spectrum.wavelength_range if wavelength_range is None else wavelength_range
+    omega_lo, omega_hi = wavelength_band(band, allow_infinite=False)
+    lam_min, lam_max = (float(v) for v in band)
     if lam_max > length * (1 + 1e-12):
-        raise ParameterError("wavelength_max", wavelength_max,
-                             f"<= length = {length!r} [m] (the record must hold it)")
+        raise ParameterError("wavelength_range", band,
+                             f"a longest wavelength <= length = {length!r} [m] (the record "
+                             "must hold it)")
     if not isinstance(random_amplitudes, bool):
         raise ParameterError("random_amplitudes", random_amplitudes, "True or False")
     generator = _generator(rng)
 
     d_omega = TWO_PI / length
-    omega_lo, omega_hi = TWO_PI / lam_max, TWO_PI / lam_min
     k_first = max(1, math.ceil(omega_lo / d_omega - 1e-9))
     k_last = math.floor(omega_hi / d_omega + 1e-9)
     if k_last < k_first:
@@ -257,7 +248,7 @@ def profile_realisation(
                              f"{lam_min!r} to {lam_max!r} m")
     if 2 * k_last >= n_samples:
         raise ParameterError("spacing", spacing,
-                             f"< wavelength_min / 2 with margin: harmonic {k_last} of "
+                             f"< shortest wavelength / 2 with margin: harmonic {k_last} of "
                              f"{n_samples} samples is at or above the Nyquist wavenumber")
     harmonics = np.arange(k_first, k_last + 1)
     edges = np.concatenate(([omega_lo], (harmonics[:-1] + 0.5) * d_omega, [omega_hi]))
@@ -276,8 +267,9 @@ def profile_realisation(
     for array in (wavenumbers, amplitudes, phases, positions, profile):
         array.flags.writeable = False
     return ProfileRealisation(
-        spectrum=spectrum, length=length, spacing=spacing, wavelength_min=lam_min,
-        wavelength_max=lam_max, wavenumbers=wavenumbers, amplitudes=amplitudes, phases=phases,
+        spectrum=spectrum, length=length, spacing=spacing,
+        wavelength_range=(lam_min, lam_max), wavenumbers=wavenumbers, amplitudes=amplitudes,
+        phases=phases,
         band_variance=float(np.sum(bin_integrals)), positions=positions, profile=profile,
     )
 
@@ -365,7 +357,7 @@ def axle_inputs(
     """
     if not isinstance(realisation, ProfileRealisation):
         raise ParameterError("realisation", realisation, "a ProfileRealisation")
-    v = _positive("speed", speed, "m/s")
+    v = check_speed(speed)
     x = np.asarray(axle_positions, dtype=float)
     if x.ndim != 1 or x.size == 0 or not np.all(np.isfinite(x)) or np.any(x < x[0]):
         raise ParameterError("axle_positions", axle_positions,
@@ -374,9 +366,7 @@ def axle_inputs(
     t = np.asarray(time, dtype=float)
     if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
         raise ParameterError("time", time, "a 1-D non-empty finite array [s]")
-    if isinstance(start, bool) or not isinstance(start, int | float | np.integer | np.floating) \
-            or not math.isfinite(float(start)):
-        raise ParameterError("start", start, "a finite track position [m]")
+    start = real_number("start", start, unit="m")
     track_positions = float(start) + v * t[:, None] - (x - x[0])[None, :]
     steps = np.diff(t)
     if t.size > 64 and steps[0] > 0 and np.all(np.abs(steps - steps[0]) <= 1e-9 * steps[0]):

@@ -127,11 +127,6 @@ def _positive_finite(key: str, value: ArrayLike, unit: str) -> NDArray[np.float6
     return array
 
 
-def _positive_scalar(key: str, value: object, unit: str) -> float:
-    """``value`` as a float > 0 and finite, else ParameterError(key)."""
-    return real_number(key, value, unit=unit, positive=True)
-
-
 def _as_output(result: NDArray[np.float64], like: NDArray[np.float64]) -> NDArray[np.float64]:
     """A float for a 0-d input, otherwise the array."""
     if like.ndim == 0:
@@ -292,7 +287,7 @@ def spatial_to_temporal(
     psd : ndarray
         One-sided ``S(omega) = S(Omega) / v`` [m^2/(rad/s)]; the variance is unchanged.
     """
-    v = _positive_scalar("speed", speed, "m/s")
+    v = real_number("speed", speed, unit="m/s", positive=True)
     return v * np.asarray(wavenumber, dtype=float), np.asarray(spatial_psd, dtype=float) / v
 
 
@@ -317,7 +312,7 @@ def temporal_to_spatial(
     psd : ndarray
         One-sided ``S(Omega) = v S(omega)`` [m^2/(rad/m)].
     """
-    v = _positive_scalar("speed", speed, "m/s")
+    v = real_number("speed", speed, unit="m/s", positive=True)
     return np.asarray(angular_frequency, dtype=float) / v, v * np.asarray(temporal_psd, dtype=float)
 
 
@@ -450,7 +445,7 @@ class TrackSpectrum(ABC):
             ``S(omega) = S(Omega = omega / v) / v`` [m^2/(rad/s)], same shape.
         """
         w = _positive_finite("omega", omega, "rad/s")
-        v = _positive_scalar("speed", speed, "m/s")
+        v = real_number("speed", speed, unit="m/s", positive=True)
         values = self._spatial(np.atleast_1d(w / v)).reshape(w.shape) / v
         return _as_output(values, w)
 
@@ -492,42 +487,38 @@ class TrackSpectrum(ABC):
                                  "a 1-D strictly increasing array of >= 2 wavenumbers [rad/m]")
         return edges
 
-    def variance(self, *, wavelength_min: float, wavelength_max: float) -> float:
+    def variance(self, *, wavelength_range: tuple[float, float]) -> float:
         """Variance of the profile in a wavelength band.
 
         Parameters
         ----------
-        wavelength_min : float
-            Shortest wavelength of the band [m], > 0.
-        wavelength_max : float
-            Longest wavelength of the band [m], > ``wavelength_min``; may be ``inf`` when the
-            spectrum is integrable at Omega -> 0.
+        wavelength_range : (float, float)
+            (shortest, longest) wavelength of the band [m], ``0 < shortest < longest``; the
+            longest may be ``inf`` when the spectrum is integrable at Omega -> 0.
 
         Returns
         -------
         float
-            ``integral S(Omega) dOmega`` over ``2 pi / wavelength_max < Omega <
-            2 pi / wavelength_min`` [m^2].
+            ``integral S(Omega) dOmega`` over ``2 pi / longest < Omega < 2 pi / shortest``
+            [m^2].
         """
-        low, high = _band("wavelength_min", wavelength_min, "wavelength_max", wavelength_max)
+        low, high = wavelength_band(wavelength_range)
         if low == 0.0:
             return self._variance_from_zero(high)
         return float(self._band_integrals(np.array([low, high]))[0])
 
     def _variance_from_zero(self, high: float) -> float:
-        raise ParameterError("wavelength_max", math.inf,
-                             f"a finite wavelength [m]: the variance of {self.name} diverges "
-                             "at long wavelengths")
+        raise ParameterError("wavelength_range", (TWO_PI / high, math.inf),
+                             f"a finite longest wavelength [m]: the variance of {self.name} "
+                             "diverges at long wavelengths")
 
-    def standard_deviation(self, *, wavelength_min: float, wavelength_max: float) -> float:
+    def standard_deviation(self, *, wavelength_range: tuple[float, float]) -> float:
         """Standard deviation of the profile in a wavelength band; see :meth:`variance`.
 
         Parameters
         ----------
-        wavelength_min : float
-            Shortest wavelength of the band [m]. > 0.
-        wavelength_max : float
-            Longest wavelength of the band [m]. > wavelength_min; ``inf`` only where the
+        wavelength_range : (float, float)
+            (shortest, longest) wavelength of the band [m]; the longest ``inf`` only where the
             variance converges.
 
         Returns
@@ -535,22 +526,46 @@ class TrackSpectrum(ABC):
         float
             Standard deviation of the profile [m].
         """
-        return math.sqrt(self.variance(wavelength_min=wavelength_min,
-                                       wavelength_max=wavelength_max))
+        return math.sqrt(self.variance(wavelength_range=wavelength_range))
 
 
-def _band(key_min: str, wavelength_min: float, key_max: str,
-          wavelength_max: float) -> tuple[float, float]:
-    """Validated band as wavenumbers (low, high) [rad/m]; low is 0.0 for an infinite max."""
-    lam_min = _positive_scalar(key_min, wavelength_min, "m")
-    if isinstance(wavelength_max, int | float | np.floating) and math.isinf(wavelength_max) \
-            and wavelength_max > 0:
-        return 0.0, TWO_PI / lam_min
-    lam_max = _positive_scalar(key_max, wavelength_max, "m")
-    if not lam_max > lam_min:
-        raise ParameterError(key_max, wavelength_max,
-                             f"a wavelength > {key_min} = {lam_min!r} [m], or inf")
-    return TWO_PI / lam_max, TWO_PI / lam_min
+def wavelength_band(wavelength_range: object, *, key: str = "wavelength_range",
+                    allow_infinite: bool = True) -> tuple[float, float]:
+    """A validated (shortest, longest) wavelength band as wavenumbers (low, high) [rad/m].
+
+    The one spelling of a wavelength band in the package: ``wavelength_range=(shortest,
+    longest)`` in metres.
+
+    Parameters
+    ----------
+    wavelength_range : (float, float)
+        (shortest, longest) wavelength [m], ``0 < shortest < longest``; ``longest = inf``
+        allowed when ``allow_infinite``.
+    key : str, optional
+        Argument name for the error message.
+    allow_infinite : bool, optional
+        Accept an infinite longest wavelength (low wavenumber 0.0).
+
+    Returns
+    -------
+    (float, float)
+        ``(2 pi / longest, 2 pi / shortest)`` [rad/m]; 0.0 for an infinite longest.
+    """
+    tail = ", longest may be inf" if allow_infinite else ", both finite"
+    allowed = f"(shortest, longest) wavelength [m] with 0 < shortest < longest{tail}"
+    try:
+        shortest, longest = (float(v) for v in wavelength_range)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise ParameterError(key, wavelength_range, allowed) from None
+    if not (math.isfinite(shortest) and shortest > 0.0 and longest > shortest):
+        raise ParameterError(key, wavelength_range, allowed)
+    if math.isinf(longest):
+        if not allow_infinite:
+            raise ParameterError(key, wavelength_range, allowed)
+        return 0.0, TWO_PI / shortest
+    if math.isnan(longest):
+        raise ParameterError(key, wavelength_range, allowed)
+    return TWO_PI / longest, TWO_PI / shortest
 
 
 def _atan_difference(b: NDArray[np.float64], a: NDArray[np.float64], c: float) -> NDArray:
@@ -706,8 +721,9 @@ class WhiteNoiseSpectrum(TrackSpectrum):
     name: str = field(init=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "level", _positive_scalar("level", self.level,
-                                                           "m^2/(rad/m) or N^2/(rad/s)"))
+        level = real_number("level", self.level, unit="m^2/(rad/m) or N^2/(rad/s)",
+                            positive=True)
+        object.__setattr__(self, "level", level)
         if self.kind not in ("displacement", "force"):
             raise ParameterError("kind", self.kind, "'displacement' or 'force'")
         # The level's repr round-trips exactly: track_spectrum(self.name) == self.
@@ -753,7 +769,7 @@ class WhiteNoiseSpectrum(TrackSpectrum):
             Speed [m/s], > 0 and finite.
         """
         w = _positive_finite("omega", omega, "rad/s")
-        v = _positive_scalar("speed", speed, "m/s")
+        v = real_number("speed", speed, unit="m/s", positive=True)
         value = self.level if self.kind == "force" else self.level / v
         return _as_output(np.full(w.shape, value), w)
 
@@ -897,8 +913,8 @@ class TabulatedSpectrum(TrackSpectrum):
         return out
 
     def _variance_from_zero(self, high: float) -> float:
-        raise ParameterError("wavelength_max", math.inf,
-                             "a finite wavelength within the tabulated range "
+        raise ParameterError("wavelength_range", (TWO_PI / high, math.inf),
+                             "a finite longest wavelength within the tabulated range "
                              f"{self.wavelength_range[0]:.6g} to "
                              f"{self.wavelength_range[1]:.6g} m")
 
