@@ -35,6 +35,13 @@ from .iso2631 import (
     weighted_rms,
     weighted_rms_from_psd,
 )
+from .record import (
+    RECORD_MEASURE_UNITS,
+    RECORD_MEASURES,
+    RecordComfort,
+    record_comfort,
+    record_comfort_from_array,
+)
 from .results import ContinuousComfort, MeanComfort, MeanComfortEstimate, SperlingIndex
 from .ride import (
     MEASURE_UNITS,
@@ -66,12 +73,15 @@ from .weightings import (
 __all__ = [
     "MEASURES",
     "MEASURE_UNITS",
+    "RECORD_MEASURES",
+    "RECORD_MEASURE_UNITS",
     "WEIGHTINGS",
     "WEIGHTING_NAMES",
     "ComfortSpeedStudy",
     "ContinuousComfort",
     "MeanComfort",
     "MeanComfortEstimate",
+    "RecordComfort",
     "RideComfort",
     "SperlingIndex",
     "Weighting",
@@ -85,6 +95,8 @@ __all__ = [
     "mean_comfort_vertical",
     "mean_comfort_vertical_from_psd",
     "minimum_sampling_rate",
+    "record_comfort",
+    "record_comfort_from_array",
     "ride_comfort",
     "sperling_frequency_factor",
     "sperling_from_harmonics",
