@@ -5,9 +5,9 @@ bogies and four axles, after E. Aba's 1994 doctoral thesis (Istanbul Technical U
 the README for the conventions, which :mod:`coach_model.parameters` states once.
 """
 
-from . import presets, track
+from . import comfort, presets, track
 from .design import BendingCheck, check_first_bending
-from .errors import CoachModelError, ParameterError
+from .errors import CoachModelError, MissingParameterError, ParameterError
 from .modal import DampedModes, UndampedModes, damped_modes, undamped_modes
 from .model import CoachModel, build_model
 from .parameters import PARAMETER_INFO, CoachParameters
@@ -17,6 +17,7 @@ from .response import (
     output_set,
     random_response,
     time_response,
+    track_run_response,
 )
 
 __all__ = [
@@ -26,10 +27,12 @@ __all__ = [
     "CoachModelError",
     "CoachParameters",
     "DampedModes",
+    "MissingParameterError",
     "ParameterError",
     "UndampedModes",
     "build_model",
     "check_first_bending",
+    "comfort",
     "damped_modes",
     "frequency_response",
     "harmonic_response",
@@ -38,5 +41,6 @@ __all__ = [
     "random_response",
     "time_response",
     "track",
+    "track_run_response",
     "undamped_modes",
 ]

@@ -29,7 +29,6 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
@@ -209,7 +208,9 @@ class DampedModes:
         cross = (phi.T @ M_psi.real) ** 2 + (phi.T @ M_psi.imag) ** 2
         norms = np.real(np.sum(psi.conj() * M_psi, axis=0))
         mac = cross / norms[None, :]  # phi is mass-normalised
-        rows, cols = scipy.optimize.linear_sum_assignment(mac, maximize=True)
+        from scipy.optimize import linear_sum_assignment  # lazy: scipy.optimize is slow to load
+
+        rows, cols = linear_sum_assignment(mac, maximize=True)
         best = np.argmax(mac, axis=0)
         best[cols] = rows
         best.setflags(write=False)
