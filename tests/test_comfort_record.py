@@ -11,7 +11,6 @@
 
 from __future__ import annotations
 
-import inspect
 import time
 
 import numpy as np
@@ -52,20 +51,11 @@ def spectral(coach):
     return ride_comfort(model, FRASpectrum(4), speed=SPEED, profile_points=2, modes=modes)
 
 
-def _band_arguments() -> dict:
-    """The realisation's band, in whichever spelling ``profile_realisation`` takes.
-
-    (``wavelength_range=(lo, hi)`` is replacing ``wavelength_min=``, ``wavelength_max=``.)
-    """
-    if "wavelength_range" in inspect.signature(profile_realisation).parameters:
-        return {"wavelength_range": WAVELENGTHS}
-    return {"wavelength_min": WAVELENGTHS[0], "wavelength_max": WAVELENGTHS[1]}
-
-
 def _run(coach, *, random_amplitudes: bool, seed: int):
     model, modes = coach
     track = profile_realisation(FRASpectrum(4), length=SPEED * KEPT_S, spacing=0.25, rng=seed,
-                                random_amplitudes=random_amplitudes, **_band_arguments())
+                                random_amplitudes=random_amplitudes,
+                                wavelength_range=WAVELENGTHS)
     t = np.arange(round((KEPT_S + DISCARD_S) * FS)) / FS
     run = track_run_response(model, track, t, speed=SPEED, modes=modes)
     return record_comfort(run, discard_s=DISCARD_S)

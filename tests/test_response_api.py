@@ -12,6 +12,7 @@ import inspect
 import numpy as np
 import pytest
 
+import coach_model.comfort as comfort
 import coach_model.response as response
 from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.errors import ParameterError
@@ -21,10 +22,10 @@ from coach_model.track.spectra import FRASpectrum
 
 FUNCTIONS = [getattr(response, name) for name in response.__all__
              if name.endswith("_response") and callable(getattr(response, name))]
-RESULTS = [getattr(response, name) for name in response.__all__
-           if inspect.isclass(getattr(response, name))
-           and issubclass(getattr(response, name), ResponseResult)
-           and getattr(response, name) is not ResponseResult]
+RESULTS = [getattr(module, name) for module in (response, comfort) for name in module.__all__
+           if inspect.isclass(getattr(module, name))
+           and issubclass(getattr(module, name), ResponseResult)
+           and getattr(module, name) is not ResponseResult]
 
 
 def test_the_walk_finds_every_analysis():
@@ -32,7 +33,8 @@ def test_the_walk_finds_every_analysis():
     assert names == {"frequency_response", "harmonic_response", "random_response",
                      "time_response", "track_run_response"}
     assert {c.__name__ for c in RESULTS} >= {"FrequencyResponse", "HarmonicResponse",
-                                             "RandomResponse", "TimeResponse"}
+                                             "RandomResponse", "TimeResponse", "RideComfort",
+                                             "ComfortSpeedStudy", "RecordComfort"}
 
 
 @pytest.mark.parametrize("function", FUNCTIONS, ids=lambda f: f.__name__)
@@ -128,3 +130,16 @@ def test_the_other_kind_of_modes_alone_is_refused_by_name(model):
         response.random_response(model, FRASpectrum(4), speed=30.0, method="modal",
                                  modes=(damped_modes(model),))
     assert info.value.key == "modes"
+
+
+def test_record_comfort_plot_draws_the_continuous_comfort(model):
+    t = np.arange(0.0, 20.0, 1 / 250)
+    run = response.harmonic_response(model, t, amplitude=0.005, frequency_hz=1.5, speed=40.0)
+    record = comfort.record_comfort(run, discard_s=5.0)
+    figure = record.plot()
+    assert len(figure.data) == 2 * len(record.names)
+    for k, name in enumerate(record.names):
+        np.testing.assert_array_equal(figure.data[2 * k].x, record.comfort_time_s)
+        np.testing.assert_array_equal(figure.data[2 * k].y, record.cc_z(name))
+        assert figure.data[2 * k + 1].y[0] == pytest.approx(record[name][
+            record.measures.index("n_mv_z")] / 6)

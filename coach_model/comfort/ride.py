@@ -356,6 +356,7 @@ def ride_comfort(model: CoachModel, spectrum: TrackSpectrum | str, *, speed: flo
                  positions: ArrayLike | None = None,
                  profile_points: int = DEFAULT_PROFILE_POINTS, in_phase: bool = False,
                  frequency_range_hz: tuple[float, float] = DEFAULT_FREQUENCY_RANGE_HZ,
+                 wavelength_range: tuple[float, float] | None = None,
                  modes: ModesArgument = None) -> RideComfort:
     """Comfort indices over the floor and at the seat on a random track (see the module).
 
@@ -376,6 +377,9 @@ def ride_comfort(model: CoachModel, spectrum: TrackSpectrum | str, *, speed: flo
         All axles in phase (the thesis's case). Default False.
     frequency_range_hz : (float, float), optional
         Band [Hz], default (0.1, 100); intersected with the spectrum's validity at ``speed``.
+    wavelength_range : (float, float), optional
+        (shortest, longest) track wavelength taken into account [m]; default the spectrum's
+        stated validity (as :func:`coach_model.random_response`).
     modes : DampedModes, or a tuple holding it, or None, optional
         Precomputed ``damped_modes(model)`` (a slider reuses it).
 
@@ -422,6 +426,7 @@ def ride_comfort(model: CoachModel, spectrum: TrackSpectrum | str, *, speed: flo
     unique = list(dict.fromkeys(names + profile_names))
     response = random_response(model, spectrum, speed=v, outputs=unique, in_phase=in_phase,
                                frequency_range_hz=frequency_range_hz,
+                               wavelength_range=wavelength_range,
                                modes=select_modes(model, modes, damped=True))
     f = response.frequencies_hz
     psd = response.psd_per_hz

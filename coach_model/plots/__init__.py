@@ -11,7 +11,12 @@ from ..tables import (
     rms_table_html,
     rms_table_text,
 )
-from .comfort import comfort_profile_plot, comfort_speed_plot, weighted_spectrum_plot
+from .comfort import (
+    comfort_profile_plot,
+    comfort_record_plot,
+    comfort_speed_plot,
+    weighted_spectrum_plot,
+)
 from .modes import (
     DEFAULT_MODE_COUNT,
     X_AXIS_TITLE,
@@ -40,6 +45,7 @@ __all__ = [
     "X_AXIS_TITLE",
     "Y_AXIS_TITLE",
     "comfort_profile_plot",
+    "comfort_record_plot",
     "comfort_speed_plot",
     "frequency_comparison_plot",
     "frequency_response_plot",

@@ -15,13 +15,19 @@ from typing import Any
 
 import plotly.graph_objects as go
 
+from ..comfort.record import RecordComfort
 from ..comfort.ride import MEASURE_UNITS, MEASURES, ComfortSpeedStudy, RideComfort
 from ..comfort.weightings import WEIGHTING_NAMES, weighting_magnitude
 from ..errors import ParameterError
 from ..tables import select_outputs
 from .response import _COLOURS, _DASHES, KMH_PER_MS, _add, _axes, _figure, _speed_text
 
-__all__ = ["comfort_profile_plot", "comfort_speed_plot", "weighted_spectrum_plot"]
+__all__ = [
+    "comfort_profile_plot",
+    "comfort_record_plot",
+    "comfort_speed_plot",
+    "weighted_spectrum_plot",
+]
 
 #: Measures drawn by default, one panel each.
 DEFAULT_PROFILE_MEASURES = ("a_wb", "n_mv_z", "sperling_wz")
@@ -204,4 +210,52 @@ def weighted_spectrum_plot(comfort: RideComfort, *, outputs: Sequence[str] | str
                                         f"weighted, {comfort.spectrum_name}, "
                                         f"{_speed_text(comfort.speed)}"},
                          legend={"title": {"text": "place"}})
+    return figure
+
+
+def comfort_record_plot(comfort: RecordComfort, *,
+                        outputs: Sequence[str] | str | None = None) -> go.Figure:
+    """EN 12299 continuous comfort ``Cc_z(t)`` of records, with each output's N_MV,z level.
+
+    Parameters
+    ----------
+    comfort : RecordComfort
+        From :func:`coach_model.comfort.record_comfort` or
+        :func:`~coach_model.comfort.record_comfort_from_array`.
+    outputs : str or sequence of str, optional
+        Outputs to draw, among ``comfort.names``. Default: all.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Per output a line ``comfort.cc_z(name)`` [m/s^2] against ``comfort.comfort_time_s``
+        [s], and a dotted horizontal line at its 95th percentile of the 5 s r.m.s.
+        (``N_MV,z / 6``) [m/s^2].
+
+    Raises
+    ------
+    ParameterError
+        For a bad ``comfort`` or ``outputs``.
+    """
+    if not isinstance(comfort, RecordComfort):
+        raise ParameterError("comfort", type(comfort).__name__,
+                             "a RecordComfort (coach_model.comfort.record_comfort)")
+    chosen = select_outputs(comfort.names, outputs)
+    figure = _figure(1)
+    time = comfort.comfort_time_s
+    n_mv = comfort.measure("n_mv_z")
+    for i, name in enumerate(chosen):
+        k = comfort.index(name)
+        colour = _COLOURS[i % len(_COLOURS)]
+        figure.add_trace(go.Scatter(x=time, y=comfort.cc_z(name), mode="lines",
+                                    name=f"Cc_z, {name}", line={"color": colour}))
+        level = float(n_mv[k]) / 6.0
+        figure.add_trace(go.Scatter(x=[time[0], time[-1]], y=[level, level], mode="lines",
+                                    name=f"a_ZP95 = N_MV,z / 6 = {level:.3g} m/s^2, {name}",
+                                    line={"color": colour, "dash": "dot"}))
+    _axes(figure, 1, x_title="time [s]", y_titles=["Cc_z: 5 s r.m.s., Wb [m/s^2]"],
+          log_x=False, log_y=False)
+    figure.update_layout(title={"text": "EN 12299 continuous comfort (5 s moving r.m.s., every "
+                                        "1 s) and the 95th percentile of the 5 s windows"},
+                         legend={"title": {"text": "output"}})
     return figure
