@@ -21,15 +21,10 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
-import os
-import statistics
-import subprocess
-import sys
-import time
 
 import control
 import numpy as np
-from threadpoolctl import threadpool_info
+from _bench import blas_threads, interleaved_medians, pinned_medians
 
 from coach_model import build_model, damped_modes, presets
 from coach_model.modal import state_matrix
@@ -41,7 +36,6 @@ NAMES = ["body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25"
          "seat_acceleration", "secondary_deflection_1"]
 FREQUENCIES_HZ = np.linspace(0.1, 100.0, 2000)
 ROUNDS = 15
-PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 # all axles in phase: ``in_phase=True`` where the API has it, else ``speed=None``
 IN_PHASE = ({"in_phase": True}
             if "in_phase" in inspect.signature(frequency_response).parameters else {})
@@ -80,26 +74,6 @@ def peer(model):
     return np.einsum("oif,fi->fo", drive, phase)
 
 
-def interleaved_medians(contenders: dict, rounds: int) -> dict[str, float]:
-    """Median wall time [ms] of each contender, timed in turn round after round (after one
-    warm-up call each), so that a changing machine load falls on all alike."""
-    times: dict[str, list[float]] = {name: [] for name in contenders}
-    for func in contenders.values():
-        func()
-    for _ in range(rounds):
-        for name, func in contenders.items():
-            start = time.perf_counter()
-            func()
-            times[name].append(time.perf_counter() - start)
-    return {name: 1e3 * statistics.median(values) for name, values in times.items()}
-
-
-def blas_threads() -> str:
-    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
-    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
-                     if i["user_api"] == "blas") or "none found"
-
-
 def measure(model, modes) -> dict[str, float]:
     """Median [ms] of each row, in this process's environment."""
     return interleaved_medians({
@@ -109,13 +83,6 @@ def measure(model, modes) -> dict[str, float]:
                                             modes=modes),
         "phase": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, **IN_PHASE),
     }, ROUNDS)
-
-
-def pinned_medians() -> dict[str, float]:
-    """The same medians [ms] from a new process started with BLAS pinned to one thread."""
-    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
-                          check=True, capture_output=True, text=True)
-    return json.loads(done.stdout.splitlines()[-1])
 
 
 def main() -> None:
@@ -136,7 +103,7 @@ def main() -> None:
 
     threads = blas_threads()
     t = measure(model, modes)
-    pinned = None if args.no_pinned else pinned_medians()
+    pinned = None if args.no_pinned else pinned_medians(__file__)
     print(f"frequency response: {model.n_dof}-DOF beam coach, {FREQUENCIES_HZ.size} "
           f"frequencies, {len(NAMES)} outputs, speed {SPEED} m/s; medians of {ROUNDS} "
           f"interleaved rounds")

@@ -35,15 +35,13 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
-import subprocess
-import sys
 import time as clock
 
 import control
 import numpy as np
+from _bench import blas_threads, pinned_medians
+from _bench import interleaved_medians as interleaved_medians_ms
 from scipy.integrate import solve_ivp
-from threadpoolctl import threadpool_info
 
 from coach_model import build_model, damped_modes, presets
 from coach_model.modal import state_matrix
@@ -54,7 +52,6 @@ N_TIME = 10_000
 STEP = 1e-3  # [s]
 AMPLITUDE = 0.02  # [m], the thesis's examples
 ROUNDS = 15
-PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 CASES = {
     "in phase, 2 Hz": {"frequency_hz": 2.0},
     "travelling, 25 m at 50 m/s": {"wavelength": 25.0, "speed": 50.0},
@@ -73,17 +70,8 @@ def median_seconds(func, repeats: int) -> float:
 
 
 def interleaved_medians(contenders: dict, rounds: int) -> dict[str, float]:
-    """Median wall time [s] of each contender, timed in turn round after round (after one
-    warm-up call each), so that a changing machine load falls on all alike."""
-    times: dict[str, list[float]] = {name: [] for name in contenders}
-    for func in contenders.values():
-        func()
-    for _ in range(rounds):
-        for name, func in contenders.items():
-            start = clock.perf_counter()
-            func()
-            times[name].append(clock.perf_counter() - start)
-    return {name: float(np.median(values)) for name, values in times.items()}
+    """Median wall time [s] of each contender (interleaved rounds, see ``_bench``)."""
+    return {k: v / 1e3 for k, v in interleaved_medians_ms(contenders, rounds).items()}
 
 
 def relative_error(z: np.ndarray, reference: np.ndarray) -> float:
@@ -123,12 +111,6 @@ def solve_ivp_run(model, t, omega, delays, rtol, method):
     return out
 
 
-def blas_threads() -> str:
-    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
-    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
-                     if i["user_api"] == "blas") or "none found"
-
-
 def setup():
     """The model, its damped modes, the time grid and python-control's system."""
     model = build_model(presets.modern_coach())
@@ -157,14 +139,6 @@ def fast_contenders(model, modes, t, system, kind) -> tuple[dict, object]:
         "time2": lambda: time_response(model, t, u, ud, modes=modes),
         "control": lambda: control.forced_response(system, t, inputs),
     }, closed
-
-
-def pinned_medians() -> dict:
-    """The fast contenders' medians [s] from a new process started with BLAS pinned to one
-    thread: {case: {contender: seconds}, "threads": ...}."""
-    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
-                          check=True, capture_output=True, text=True)
-    return json.loads(done.stdout.splitlines()[-1])
 
 
 def main() -> None:
@@ -225,7 +199,7 @@ def main() -> None:
                      relative_error(z_tight, z_ref), None))
 
         if pinned is None and not args.no_pinned:
-            pinned = pinned_medians()  # after the first case's headline timings
+            pinned = pinned_medians(__file__)  # after the first case's headline timings
             print(f"pinned: OPENBLAS_NUM_THREADS=1, separate process (BLAS threads "
                   f"{pinned['threads']})")
         case_pinned = pinned[name] if pinned else None

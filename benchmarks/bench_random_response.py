@@ -21,15 +21,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import statistics
-import subprocess
-import sys
-import time
 
 import numpy as np
 import scipy.linalg
-from threadpoolctl import threadpool_info
+from _bench import blas_threads, interleaved_medians, pinned_medians
 
 from coach_model import build_model, presets
 from coach_model.modal import state_matrix
@@ -42,27 +37,6 @@ SPEED = 30.0  # [m/s]
 NAMES = ["body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25",
          "seat_acceleration", "secondary_deflection_1"]
 ROUNDS = 15
-PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
-
-def interleaved_medians(contenders: dict, rounds: int) -> dict[str, float]:
-    """Median wall time [ms] of each contender, timed in turn round after round (after one
-    warm-up call each), so that a changing machine load falls on all alike."""
-    times: dict[str, list[float]] = {name: [] for name in contenders}
-    for func in contenders.values():
-        func()
-    for _ in range(rounds):
-        for name, func in contenders.items():
-            start = time.perf_counter()
-            func()
-            times[name].append(time.perf_counter() - start)
-    return {name: 1e3 * statistics.median(values) for name, values in times.items()}
-
-
-def blas_threads() -> str:
-    """The BLAS libraries' thread counts now, e.g. ``'openblas 2, openblas 2'``."""
-    return ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
-                     if i["user_api"] == "blas") or "none found"
 
 
 ROWS = [
@@ -84,13 +58,6 @@ def measure(model, fra, force) -> dict[str, float]:
         "lyapunov": lambda: lyapunov_force(model, force.level),
         "lyapunov_scaled": lambda: lyapunov_force(model, force.level, scaled=True),
     }, ROUNDS)
-
-
-def pinned_medians() -> dict:
-    """The same medians [ms] from a new process started with BLAS pinned to one thread."""
-    done = subprocess.run([sys.executable, __file__, "--json"], env={**os.environ, **PINNED_ENV},
-                          check=True, capture_output=True, text=True)
-    return json.loads(done.stdout.splitlines()[-1])
 
 
 def lyapunov_force(model, level, *, scaled=False):
@@ -137,7 +104,7 @@ def main() -> None:
 
     threads = blas_threads()
     t = measure(model, fra, force)
-    pinned = None if args.no_pinned else pinned_medians()
+    pinned = None if args.no_pinned else pinned_medians(__file__)
     print(f"random response: {model.n_dof}-DOF beam coach, {len(NAMES)} outputs, "
           f"{SPEED} m/s; medians of {ROUNDS} interleaved rounds (target < 5 ms)")
     print(f"default: environment as is, BLAS threads {threads}")
