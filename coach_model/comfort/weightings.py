@@ -65,6 +65,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import TWO_PI
 from . import _checks
 
 __all__ = [
@@ -79,7 +80,6 @@ __all__ = [
     "weighting_magnitude",
 ]
 
-TWO_PI = 2.0 * math.pi
 Q_BAND_LIMIT = 1.0 / math.sqrt(2.0)
 """Q1 = Q2 of the band-limiting stages (ISO 8041-1 Table 3) [-]."""
 

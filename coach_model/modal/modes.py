@@ -31,6 +31,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from .classify import ModeClassification, classify_modes, energy_fractions, mass_product
@@ -44,7 +45,6 @@ __all__ = [
     "undamped_modes",
 ]
 
-TWO_PI = 2.0 * np.pi
 
 
 @dataclass(frozen=True, eq=False)

@@ -19,9 +19,6 @@ from ..model.assembly import CoachModel
 from ..validation import check_bool, check_speed
 from .outputs import OutputSet, output_set
 
-#: 2 pi, once for the response package.
-TWO_PI = 2.0 * math.pi
-
 #: Frequencies evaluated per block in the vectorised frequency sums (keeps temporaries in cache).
 BLOCK = 256
 

@@ -49,13 +49,13 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from .._threads import model_dofs, small_blas
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..modal.modes import DampedModes
 from ..model.assembly import CoachModel
 from ..validation import check_bool
 from ._common import (
     BLOCK,
-    TWO_PI,
     ModesArgument,
     OutputsArgument,
     check_frequencies,

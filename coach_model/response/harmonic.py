@@ -52,11 +52,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._threads import model_dofs, small_blas
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from ..validation import check_bool, real_number
 from ._common import (
-    TWO_PI,
     ModesArgument,
     OutputsArgument,
     accelerations,

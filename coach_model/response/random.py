@@ -66,13 +66,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._threads import model_dofs, small_blas
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..modal.modes import UndampedModes
 from ..model.assembly import CoachModel
 from ..track.spectra import TrackSpectrum, WhiteNoiseSpectrum
 from ._common import (
     BLOCK,
-    TWO_PI,
     ModesArgument,
     OutputsArgument,
     check_frequencies,

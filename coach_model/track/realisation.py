@@ -33,6 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..validation import check_speed, real_number
 from .spectra import TrackSpectrum, wavelength_band
@@ -46,7 +47,6 @@ __all__ = [
     "slope_at",
 ]
 
-TWO_PI = 2.0 * math.pi
 _CHUNK_ELEMENTS = 2**21
 
 

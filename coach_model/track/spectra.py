@@ -38,6 +38,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..validation import real_number
 
@@ -71,7 +72,6 @@ __all__ = [
     "wavenumber_to_wavelength",
 ]
 
-TWO_PI = 2.0 * math.pi
 
 # --- US FRA track classes (vertical profile) -------------------------------------------------
 # Source: TTB-2D A04_Options.m (DanielCanteroNTNU/TTB-2D), citing A. R. B. Berawi's doctoral
