@@ -80,3 +80,36 @@ def test_resolved_first_bending_is_judged(preset):
     check = check_first_bending(undamped_modes(build_model(preset, n_elements=4)))
     assert check.resolved is True
     assert check.passed is True
+
+
+def test_the_package_keeps_the_old_imports():
+    """``coach_model.design`` became a package; its old names still import from it."""
+    import coach_model
+    import coach_model.design as design
+    from coach_model.design import bending
+
+    assert design.check_first_bending is bending.check_first_bending
+    assert design.BendingCheck is bending.BendingCheck
+    assert design.FIRST_BENDING_MINIMUM_HZ == bending.FIRST_BENDING_MINIMUM_HZ == 10.0
+    assert coach_model.check_first_bending is design.check_first_bending
+    # public home kept (docs, pickles and the docstring walk name them there)
+    assert design.check_first_bending.__module__ == "coach_model.design"
+    assert design.BendingCheck.__module__ == "coach_model.design"
+
+
+def test_bending_check_pickles(beam_modes):
+    import pickle
+
+    check = check_first_bending(beam_modes)
+    assert pickle.loads(pickle.dumps(check)) == check
+
+
+def test_design_check_bending_criterion_agrees_with_check_first_bending(preset, beam_modes):
+    """The design check's bending criterion and the stand-alone check judge alike."""
+    from coach_model.design import design_check
+
+    alone = check_first_bending(beam_modes)
+    for minimum in (alone.frequency_hz * 0.99, alone.frequency_hz * 1.01):
+        crit, = design_check(preset, limits={"first_bending": minimum}).select("first_bending")
+        assert crit.value == pytest.approx(alone.frequency_hz, rel=1e-12)
+        assert crit.passed is check_first_bending(beam_modes, minimum_hz=minimum).passed

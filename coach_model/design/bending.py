@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .modal.classify import elements_needed
-from .modal.modes import DampedModes, UndampedModes
+from ..modal.classify import elements_needed
+from ..modal.modes import DampedModes, UndampedModes
 
 __all__ = ["FIRST_BENDING_MINIMUM_HZ", "BendingCheck", "check_first_bending"]
 

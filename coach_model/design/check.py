@@ -1,0 +1,570 @@
+"""Design verification of the coach: every criterion, pass or fail, per speed and track.
+
+:func:`design_check` builds the model once, computes its modes once and judges:
+
+=====================  ===============================================  ====================
+criterion (limit key)  value                                            where
+=====================  ===============================================  ====================
+``first_bending``      first vertical body bending frequency [Hz]       the body
+                       (undamped, n elements), margin = value - limit
+``mesh_convergence``   ``|f(n) - f(2n)| / f(2n)`` [-], the same         the body
+                       frequency at twice the elements
+``n_mv_z``             EN 12299 N_MV,z estimate (``RideComfort``        floor over pivot 1,
+                       ``"n_mv_z"``) [-]                                centre, over pivot 2
+``sperling_wz``        Sperling Wz [-]                                  the same floor points
+``a_wb``               ISO 2631 Wb-weighted r.m.s. [m/s^2]              the same floor points
+``a_wk``               ISO 2631-1 Wk-weighted r.m.s. [m/s^2]            the seat (the floor
+                                                                        points without seat)
+``secondary_travel``   3 x r.m.s. secondary deflection [m]              bogies 1 and 2
+``primary_travel``     3 x r.m.s. primary deflection [m]                axles 1 to 4
+``wheel_load_ratio``   3 x r.m.s. dynamic wheel force / static load     axles 1 to 4
+                       [-] (:mod:`coach_model.design.wheel_load`)
+=====================  ===============================================  ====================
+
+The comfort, travel and wheel-load criteria are judged at every speed on every track; the two
+body criteria once. Limits and their sources: :mod:`coach_model.design.limits`.
+
+Decisions
+---------
+- Weightings: Wb on the floor (ISO 2631-4, the rail-vehicle weighting EN 12299 also uses), Wk at
+  the seat (ISO 2631-1, the seated person's vertical input). N_MV,z and Wz are floor measures
+  (EN 12299 and Sperling measure on the floor) and are judged on the floor only. Without a seat
+  (``seat=False``) the Wk criterion is judged on the floor points instead: a passenger on a
+  rigid seat feels the floor.
+- 3 sigma: the working space and the wheel load are judged at three standard deviations of the
+  stationary Gaussian response (exceeded 0.27 % of the time), against the DYNAMIC allowance:
+  the static deflection and the load variation are the bogie's business, not this model's.
+- Rigid (lumped) body: ``first_bending`` and ``mesh_convergence`` are "not applicable":
+  ``passed`` None, and they are EXCLUDED from the overall verdict.
+- A beam whose mesh does not resolve the first bending mode
+  (:attr:`coach_model.UndampedModes.resolved`, fewer than 4 elements), or where no mode is
+  identified as the first bending: ``first_bending`` FAILS (not demonstrated; the note says
+  why). A design verification does not pass on a criterion it could not judge.
+- The overall verdict ``passed`` is True when every applicable criterion passes.
+- The mesh check builds the same coach with ``2 n_elements`` (so ``n_elements <= 250``, half the
+  model's 500) and compares undamped first-bending frequencies.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._threads import limit_blas
+from ..comfort.ride import ride_comfort
+from ..errors import ParameterError
+from ..modal.modes import damped_modes, undamped_modes
+from ..model.assembly import MAX_ELEMENTS, build_model
+from ..parameters import CoachParameters
+from ..response.random import random_response
+from ..tables import html_table, text_table
+from ..track.spectra import TrackSpectrum, track_spectrum
+from ..validation import check_bool, check_int, check_speed
+from .limits import LIMITS, check_limits, limit_source
+from .wheel_load import static_axle_loads, wheel_force_response
+
+__all__ = ["DEFAULT_SPEEDS", "DEFAULT_TRACKS", "SIGMA_FACTOR", "Criterion", "DesignCheck",
+           "design_check"]
+
+#: Default running speeds of the check [m/s] (160 km/h).
+DEFAULT_SPEEDS = (44.4,)
+#: Default track spectra of the check (names for :func:`coach_model.track.track_spectrum`).
+DEFAULT_TRACKS = ("german_low",)
+#: Multiple of the r.m.s. judged for the working space and the wheel load [-].
+SIGMA_FACTOR = 3.0
+
+_FLOOR = ("floor over pivot 1", "floor at centre", "floor over pivot 2")
+
+#: Human-readable criterion names for the tables.
+_TITLES = {
+    "first_bending": "first vertical body bending",
+    "mesh_convergence": "mesh check (n vs 2n elements)",
+    "n_mv_z": "EN 12299 N_MV,z",
+    "sperling_wz": "Sperling Wz",
+    "a_wb": "ISO 2631 a_w (Wb)",
+    "a_wk": "ISO 2631 a_w (Wk)",
+    "secondary_travel": "secondary working space (3 sigma)",
+    "primary_travel": "primary working space (3 sigma)",
+    "wheel_load_ratio": "dynamic wheel load (3 sigma / static)",
+}
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """One judged criterion: a value against a limit, where, at which speed and track.
+
+    Attributes
+    ----------
+    name : str
+        The criterion, which is also its limit's key (:data:`coach_model.design.limits.LIMITS`).
+    value : float or None
+        The judged value [unit]; None when not applicable (or not computable: see ``note``).
+    limit : float
+        The limit [unit].
+    unit : str
+        Unit of ``value`` and ``limit``.
+    sense : {">=", "<="}
+        ``value`` must be >= (a minimum) or <= (a maximum) ``limit``.
+    passed : bool or None
+        Whether the criterion is met; None when it does not apply (excluded from the verdict).
+    where : str
+        Position or output judged ("floor at centre", "seat", "bogie 1", "axle 3", "body").
+    source : str
+        Where the limit comes from.
+    speed : float or None, optional
+        Running speed [m/s]; None for a criterion of the coach itself (the body's bending).
+    track : str or None, optional
+        Track spectrum's name; None as for ``speed``.
+    note : str, optional
+        What else to know (the two frequencies of the mesh check, the forces of the wheel
+        load, why a criterion is not applicable).
+    """
+
+    name: str
+    value: float | None
+    limit: float
+    unit: str
+    sense: str
+    passed: bool | None
+    where: str
+    source: str
+    speed: float | None = None
+    track: str | None = None
+    note: str = ""
+
+    @property
+    def margin(self) -> float | None:
+        """How far inside its limit the value is: positive passes [unit]; None without value."""
+        if self.value is None:
+            return None
+        return self.value - self.limit if self.sense == ">=" else self.limit - self.value
+
+    def to_dict(self) -> dict[str, Any]:
+        """The criterion as JSON-ready data.
+
+        Returns
+        -------
+        dict
+            ``name``, ``value`` [unit], ``limit`` [unit], ``unit``, ``sense``, ``margin``
+            [unit], ``passed``, ``where``, ``source``, ``note``, and ``speed`` [m/s] and
+            ``track`` when they apply.
+        """
+        out: dict[str, Any] = {"name": self.name, "value": self.value, "limit": self.limit,
+                               "unit": self.unit, "sense": self.sense, "margin": self.margin,
+                               "passed": self.passed, "where": self.where}
+        if self.speed is not None:
+            out["speed"] = self.speed
+        if self.track is not None:
+            out["track"] = self.track
+        out["source"] = self.source
+        out["note"] = self.note
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Criterion:
+        """A criterion back from :meth:`to_dict` (``margin`` is recomputed, not read).
+
+        Parameters
+        ----------
+        data : mapping
+            As :meth:`to_dict` gives it.
+
+        Returns
+        -------
+        Criterion
+        """
+        try:
+            return cls(name=str(data["name"]), value=_optional_float(data["value"]),
+                       limit=float(data["limit"]), unit=str(data["unit"]),
+                       sense=str(data["sense"]), passed=data["passed"],
+                       where=str(data["where"]), source=str(data["source"]),
+                       speed=_optional_float(data.get("speed")), track=data.get("track"),
+                       note=str(data.get("note", "")))
+        except (KeyError, TypeError, ValueError) as error:
+            raise ParameterError("data", data, "a criterion as Criterion.to_dict gives it "
+                                               f"({error})") from None
+
+
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
+def _verdict(passed: bool | None) -> str:
+    return "n/a" if passed is None else ("PASS" if passed else "FAIL")
+
+
+def _number(value: float | None) -> str:
+    return "-" if value is None else f"{value:.4g}"
+
+
+@dataclass(frozen=True)
+class DesignCheck:
+    """Result of :func:`design_check`: every criterion and the overall verdict.
+
+    Attributes
+    ----------
+    criteria : tuple of Criterion
+        Body criteria first, then per track and speed (in the order given): comfort, working
+        space, wheel load.
+    speeds : tuple of float
+        Running speeds checked [m/s].
+    tracks : tuple of str
+        Track spectra checked (their names).
+    body : str
+        "beam" or "lumped".
+    n_elements : int or None
+        Beam elements (None for the lumped body) [-].
+    seat : bool
+        Whether the model has the seat + passenger.
+    limits : dict of str to float
+        The limits used, by key [their units].
+    """
+
+    criteria: tuple[Criterion, ...]
+    speeds: tuple[float, ...]
+    tracks: tuple[str, ...]
+    body: str
+    n_elements: int | None
+    seat: bool
+    limits: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        """True when every applicable criterion passes (``passed`` None ones are excluded)."""
+        return all(c.passed for c in self.criteria if c.passed is not None)
+
+    @property
+    def failed(self) -> tuple[Criterion, ...]:
+        """The criteria that fail."""
+        return tuple(c for c in self.criteria if c.passed is False)
+
+    def select(self, name: str) -> tuple[Criterion, ...]:
+        """The criteria of one kind.
+
+        Parameters
+        ----------
+        name : str
+            A limit key (:data:`coach_model.design.limits.LIMITS`).
+
+        Returns
+        -------
+        tuple of Criterion
+        """
+        if name not in LIMITS:
+            raise ParameterError("name", name, f"one of {', '.join(LIMITS)}")
+        return tuple(c for c in self.criteria if c.name == name)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The check as JSON-ready data (``json.dumps`` takes it as it is).
+
+        Returns
+        -------
+        dict
+            ``criteria`` (list of :meth:`Criterion.to_dict`), ``passed`` (bool), and the
+            case: ``speeds`` [m/s], ``tracks``, ``body``, ``n_elements``, ``seat``, ``limits``.
+        """
+        return {"criteria": [c.to_dict() for c in self.criteria], "passed": self.passed,
+                "speeds": list(self.speeds), "tracks": list(self.tracks), "body": self.body,
+                "n_elements": self.n_elements, "seat": self.seat, "limits": dict(self.limits)}
+
+    def to_json(self) -> str:
+        """:meth:`to_dict` as JSON text.
+
+        Returns
+        -------
+        str
+        """
+        return json.dumps(self.to_dict(), indent=2, allow_nan=False)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> DesignCheck:
+        """A check back from :meth:`to_dict` (``passed`` is recomputed from the criteria).
+
+        Parameters
+        ----------
+        data : mapping
+            As :meth:`to_dict` gives it.
+
+        Returns
+        -------
+        DesignCheck
+        """
+        try:
+            return cls(criteria=tuple(Criterion.from_dict(c) for c in data["criteria"]),
+                       speeds=tuple(float(v) for v in data["speeds"]),
+                       tracks=tuple(str(t) for t in data["tracks"]), body=str(data["body"]),
+                       n_elements=data["n_elements"], seat=bool(data["seat"]),
+                       limits={str(k): float(v) for k, v in data["limits"].items()})
+        except (KeyError, TypeError, AttributeError) as error:
+            raise ParameterError("data", type(data).__name__,
+                                 f"a design check as DesignCheck.to_dict gives it ({error})"
+                                 ) from None
+
+    def _cells(self) -> tuple[list[str], list[list[str]]]:
+        headers = ["criterion", "track", "speed [m/s]", "where", "value", "limit", "unit",
+                   "margin", "verdict"]
+        rows = [[_TITLES.get(c.name, c.name), c.track or "-",
+                 "-" if c.speed is None else f"{c.speed:g}", c.where, _number(c.value),
+                 f"{c.sense} {c.limit:g}", c.unit, _number(c.margin), _verdict(c.passed)]
+                for c in self.criteria]
+        return headers, rows
+
+    def table_text(self) -> str:
+        """The criteria as a fixed-width text table, one criterion per line.
+
+        Returns
+        -------
+        str
+        """
+        headers, rows = self._cells()
+        return text_table(headers, rows, left={0, 1, 3, 6, 8})
+
+    def table_html(self) -> str:
+        """The criteria as an HTML ``<table>`` (for a notebook).
+
+        Returns
+        -------
+        str
+        """
+        return html_table(*self._cells())
+
+    def sources_text(self) -> str:
+        """One line per limit used: key, value and where it comes from.
+
+        Returns
+        -------
+        str
+        """
+        used = dict.fromkeys(c.name for c in self.criteria)
+        return "\n".join(f"  {key} {LIMITS[key].sense} {self.limits[key]:g} "
+                         f"{LIMITS[key].unit}: {limit_source(key, self.limits[key])}"
+                         for key in used)
+
+    def __str__(self) -> str:
+        n_fail = len(self.failed)
+        verdict = ("design check: PASS (every applicable criterion)" if self.passed else
+                   f"design check: FAIL ({n_fail} of "
+                   f"{sum(c.passed is not None for c in self.criteria)} criteria fail)")
+        return f"{self.table_text()}\n\n{verdict}\n\nlimits:\n{self.sources_text()}"
+
+
+# --- validation -------------------------------------------------------------------------------
+
+def _check_speeds(speeds: object) -> tuple[float, ...]:
+    allowed = "a running speed or a non-empty sequence of distinct running speeds [m/s]"
+    if isinstance(speeds, str | bytes) or speeds is None:
+        raise ParameterError("speeds", speeds, allowed)
+    if isinstance(speeds, Sequence | np.ndarray):
+        values = list(np.asarray(speeds, dtype=object).ravel()) if isinstance(
+            speeds, np.ndarray) else list(speeds)
+    else:
+        values = [speeds]
+    if not values:
+        raise ParameterError("speeds", speeds, allowed)
+    out = tuple(check_speed(v, name="speeds") for v in values)
+    if len(set(out)) != len(out):
+        raise ParameterError("speeds", speeds, allowed)
+    return out
+
+
+def _check_tracks(tracks: object) -> list[TrackSpectrum]:
+    allowed = ("a track spectrum or its name (FRA1 .. FRA6, german_low, german_high), or a "
+               "non-empty sequence of them, each once; a profile (displacement) spectrum")
+    if isinstance(tracks, str | TrackSpectrum):
+        tracks = [tracks]
+    if not isinstance(tracks, Sequence) or not tracks:
+        raise ParameterError("tracks", tracks, allowed)
+    out = []
+    for item in tracks:
+        if isinstance(item, str):
+            try:
+                item = track_spectrum(item)
+            except ParameterError:
+                raise ParameterError("tracks", item, allowed) from None
+        if not isinstance(item, TrackSpectrum) or getattr(item, "kind", "") == "force":
+            raise ParameterError("tracks", getattr(item, "name", item), allowed)
+        out.append(item)
+    names = [s.name for s in out]
+    if len(set(names)) != len(names):
+        raise ParameterError("tracks", names, allowed)
+    return out
+
+
+# --- the check --------------------------------------------------------------------------------
+
+def _bending_criteria(params: CoachParameters, modes: Any, n_elements: int, seat: bool,
+                      limits: Mapping[str, float]) -> list[Criterion]:
+    f_min, tol = limits["first_bending"], limits["mesh_convergence"]
+    s_bend = limit_source("first_bending", f_min)
+    s_mesh = limit_source("mesh_convergence", tol)
+    i = modes.first_bending_index
+    if i is None:
+        note = f"no mode of the {n_elements}-element beam is identified as the first bending"
+        return [Criterion("first_bending", None, f_min, "Hz", ">=", False, "body", s_bend,
+                          note=note + ": not demonstrated, counted as failed"),
+                Criterion("mesh_convergence", None, tol, "-", "<=", False, "body", s_mesh,
+                          note=note)]
+    f = float(modes.first_bending_frequency_hz)
+    resolved = bool(modes.resolved[i])
+    if resolved:
+        bend = Criterion("first_bending", f, f_min, "Hz", ">=", f >= f_min, "body", s_bend,
+                         note=_elements(n_elements))
+    else:
+        bend = Criterion("first_bending", f, f_min, "Hz", ">=", False, "body", s_bend,
+                         note=f"the {n_elements}-element mesh does not resolve the mode (needs "
+                              ">= 4 elements): not demonstrated, counted as failed")
+    fine = undamped_modes(build_model(params, body="beam", n_elements=2 * n_elements,
+                                      seat=seat))
+    f2 = fine.first_bending_frequency_hz
+    if f2 is None:
+        mesh = Criterion("mesh_convergence", None, tol, "-", "<=", False, "body", s_mesh,
+                         note=f"no first bending identified with {2 * n_elements} elements")
+    else:
+        change = abs(f - float(f2)) / float(f2)
+        mesh = Criterion("mesh_convergence", change, tol, "-", "<=", change <= tol, "body",
+                         s_mesh, note=f"{f:.4f} Hz with {_elements(n_elements)}, {float(f2):.4f} "
+                                      f"Hz with {_elements(2 * n_elements)}")
+    return [bend, mesh]
+
+
+def _elements(n: int) -> str:
+    return f"{n} element" if n == 1 else f"{n} elements"
+
+
+def _not_applicable(limits: Mapping[str, float]) -> list[Criterion]:
+    note = "not applicable: rigid (lumped) body, excluded from the verdict"
+    return [Criterion(key, None, limits[key], LIMITS[key].unit, LIMITS[key].sense, None,
+                      "body", limit_source(key, limits[key]), note=note)
+            for key in ("first_bending", "mesh_convergence")]
+
+
+def _judge(key: str, value: float, limits: Mapping[str, float], where: str, speed: float,
+           track: str, note: str = "") -> Criterion:
+    limit = limits[key]
+    sense = LIMITS[key].sense
+    passed = value >= limit if sense == ">=" else value <= limit
+    return Criterion(key, float(value), limit, LIMITS[key].unit, sense, bool(passed), where,
+                     limit_source(key, limit), speed=speed, track=track, note=note)
+
+
+def design_check(params: CoachParameters, *, speeds: ArrayLike = DEFAULT_SPEEDS,
+                 tracks: str | TrackSpectrum | Sequence[str | TrackSpectrum] = DEFAULT_TRACKS,
+                 limits: Mapping[str, float] | None = None, body: str = "beam",
+                 n_elements: int = 7, seat: bool = True) -> DesignCheck:
+    """Verify the coach's design: body bending, mesh, comfort, working space, wheel load.
+
+    See the module for the criteria and the decisions, and :mod:`coach_model.design.limits`
+    for the limits and their sources.
+
+    Parameters
+    ----------
+    params : CoachParameters
+        The coach.
+    speeds : float or sequence of float, optional
+        Running speeds [m/s], each within the model's range (1 to 150 m/s), distinct. Default
+        (44.4,), 160 km/h.
+    tracks : str, TrackSpectrum, or a sequence of them, optional
+        Track profile spectra or their names (``"FRA4"``, ``"german_low"``, ...), each once.
+        Default ("german_low",).
+    limits : mapping of str to float, optional
+        Limits replacing the defaults, by key (:data:`coach_model.design.limits.LIMITS`)
+        [each key's unit], each > 0. Default None: the defaults.
+    body : {"beam", "lumped"}, optional
+        Flexible beam or rigid car body. Default "beam".
+    n_elements : int, optional
+        Beam elements, 1 to 250 (the mesh check uses twice as many). Default 7.
+    seat : bool, optional
+        Include the seat + passenger. Default True.
+
+    Returns
+    -------
+    DesignCheck
+
+    Raises
+    ------
+    ParameterError
+        Naming the argument: ``params``, ``speeds`` (out of range, repeated, empty),
+        ``tracks`` (unknown name, a force spectrum, repeated), ``limits`` (unknown key) or
+        ``limits['KEY']`` (not a number > 0), ``body``, ``n_elements``, ``seat``.
+
+    Examples
+    --------
+    >>> from coach_model import presets
+    >>> check = design_check(presets.modern_coach(), speeds=[44.4], tracks=["german_low"])
+    >>> check.passed
+    True
+    """
+    if not isinstance(params, CoachParameters):
+        raise ParameterError("params", type(params).__name__,
+                             "a CoachParameters (coach_model.presets.modern_coach() or "
+                             "CoachParameters.from_json)")
+    v_all = _check_speeds(speeds)
+    spectra = _check_tracks(tracks)
+    used = check_limits(limits)
+    with_seat = check_bool("seat", seat)
+    if body == "beam":  # the mesh check builds twice the elements
+        check_int("n_elements", n_elements, minimum=1, maximum=MAX_ELEMENTS // 2)
+    model = build_model(params, body=body, n_elements=n_elements,  # type: ignore[arg-type]
+                        seat=with_seat)
+    with limit_blas(model.n_dof):
+        criteria = _criteria(model, v_all, spectra, used)
+    return DesignCheck(criteria=tuple(criteria), speeds=v_all,
+                       tracks=tuple(s.name for s in spectra), body=model.body,
+                       n_elements=model.n_elements, seat=with_seat, limits=used)
+
+
+def _criteria(model: Any, v_all: tuple[float, ...], spectra: list[TrackSpectrum],
+              used: Mapping[str, float]) -> list[Criterion]:
+    params = model.params
+    with_seat = model.seat_dof is not None
+    criteria: list[Criterion] = []
+    if model.body == "beam":
+        criteria += _bending_criteria(params, undamped_modes(model), int(model.n_elements),
+                                      with_seat, used)
+    else:
+        criteria += _not_applicable(used)
+    modes = damped_modes(model)
+    q0 = static_axle_loads(params, seat=with_seat)
+    rigid = not model.axle_dofs.size
+    deflections = ["secondary_deflection_1", "secondary_deflection_2",
+                   *(f"primary_deflection_{i}" for i in range(1, 5))]
+    for spectrum in spectra:
+        track = spectrum.name
+        for v in v_all:
+            comfort = ride_comfort(model, spectrum, speed=v, profile_points=2, modes=modes)
+            floor = [comfort.places.index(place) for place in _FLOOR]
+            for key in ("n_mv_z", "sperling_wz", "a_wb"):
+                row = comfort.measure(key)
+                criteria += [_judge(key, row[k], used, comfort.places[k], v, track)
+                             for k in floor]
+            wk = comfort.measure("a_wk")
+            if with_seat:
+                k = comfort.places.index("seat")
+                criteria.append(_judge("a_wk", wk[k], used, "seat", v, track))
+            else:
+                criteria += [_judge("a_wk", wk[k], used, comfort.places[k], v, track,
+                                    note="no seat in the model: the floor (a rigid seat)")
+                             for k in floor]
+            travel = random_response(model, spectrum, speed=v, outputs=deflections,
+                                     modes=modes)
+            for j in (1, 2):
+                rms = travel[f"secondary_deflection_{j}"]
+                criteria.append(_judge("secondary_travel", SIGMA_FACTOR * rms, used,
+                                       f"bogie {j}", v, track, note=f"r.m.s. {rms:.4g} m"))
+            for i in range(1, 5):
+                rms = travel[f"primary_deflection_{i}"]
+                criteria.append(_judge("primary_travel", SIGMA_FACTOR * rms, used, f"axle {i}",
+                                       v, track, note=f"r.m.s. {rms:.4g} m"))
+            force = wheel_force_response(model, spectrum, speed=v, modes=modes)
+            for i in range(4):
+                dyn = SIGMA_FACTOR * float(force.values[i])
+                criteria.append(_judge(
+                    "wheel_load_ratio", dyn / q0[i], used, f"axle {i + 1}", v, track,
+                    note=(f"3 sigma {dyn / 1e3:.4g} kN over static {q0[i] / 1e3:.4g} kN per "
+                          f"axle ({'rigid' if rigid else 'elastic'} contact)")))
+    return criteria
