@@ -7,6 +7,9 @@
 ``coach-model comfort PARAMS.json --speed V [--track NAME] [--positions X ...] [--json]`` prints
 the ride-comfort indices (ISO 2631 a_w, EN 12299 N_MV,z estimate, Sperling Wz) over the pivots,
 at the centre, at the positions asked for and at the seat.
+``coach-model check PARAMS.json [--speeds V ...] [--track NAME ...] [--json]`` runs the design
+check (:func:`coach_model.design.design_check`): exit status 0 when every criterion passes, 1
+when one fails, 2 on bad input.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -29,7 +32,7 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from .comfort.ride import MEASURES, ride_comfort
-from .design import check_first_bending
+from .design import DEFAULT_SPEEDS, DEFAULT_TRACKS, check_first_bending, design_check
 from .errors import CoachModelError, ParameterError
 from .modal import damped_modes, undamped_modes
 from .model import build_model
@@ -100,6 +103,21 @@ def _parser() -> argparse.ArgumentParser:
     comfort.add_argument("--no-seat", action="store_true",
                          help="leave out the seat oscillator")
     comfort.add_argument("--json", action="store_true", help="print one JSON object")
+    check = sub.add_parser("check", help="design check: every criterion at the speeds and tracks")
+    check.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
+    check.add_argument("--speeds", nargs="+", type=float, metavar="V", default=None,
+                       help=f"running speeds [m/s], {MIN_SPEED:g} to {MAX_SPEED:g} (default: "
+                            f"{' '.join(f'{v:g}' for v in DEFAULT_SPEEDS)})")
+    check.add_argument("--track", nargs="+", metavar="NAME", default=None,
+                       help="track spectra (default: "
+                            f"{' '.join(str(t) for t in DEFAULT_TRACKS)})")
+    check.add_argument("--body", choices=("beam", "lumped"), default="beam",
+                       help="flexible finite-element or rigid car body (default: beam)")
+    check.add_argument("--elements", type=int, default=7, metavar="N",
+                       help=f"number of beam elements, 1 to {MAX_ELEMENTS // 2} (default: 7; "
+                            "the mesh check builds twice as many)")
+    check.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
+    check.add_argument("--json", action="store_true", help="print one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -112,6 +130,15 @@ def _check_options(args: argparse.Namespace) -> None:
     """Check the options by the names the user typed, before any file is read."""
     if args.command in ("modes", "ride", "comfort"):
         check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+    if args.command == "check":
+        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS // 2)
+        for v in args.speeds or ():
+            check_speed(v, name="--speeds")
+        for name in args.track or ():
+            try:
+                track_spectrum(name)
+            except ParameterError as exc:
+                raise ParameterError("--track", name, exc.allowed) from None
     if args.command in ("ride", "comfort"):
         check_speed(args.speed, name="--speed")
         try:
@@ -242,7 +269,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success (and for ``--help``), 2 on bad input (the one-line message
+        Exit status: 0 on success (and for ``--help``), 1 when a design check fails, 2 on bad
+        input (the one-line message
         goes to standard error) and when no arguments are given (the help goes to standard
         error).
     """
@@ -260,6 +288,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "preset":
             _write_preset(args)
             return 0
+        if args.command == "check":
+            params = CoachParameters.from_json(args.params)
+            check = design_check(params, speeds=args.speeds or DEFAULT_SPEEDS,
+                                 tracks=args.track or DEFAULT_TRACKS, body=args.body,
+                                 n_elements=args.elements, seat=not args.no_seat)
+            sys.stdout.write((check.to_json() if args.json else str(check)) + "\n")
+            return 0 if check.passed else 1
         if args.command in ("ride", "comfort"):
             result = (_ride_result if args.command == "ride" else _comfort_result)(args)
             if args.json:

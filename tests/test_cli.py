@@ -346,3 +346,21 @@ def test_ride_table_lists_the_default_outputs(capsys, params_file):
 def test_ride_bad_input(capsys, params_file, argv):
     status, out, err = run(capsys, ["ride", params_file, *argv])
     assert_one_line_error(status, out, err)
+
+
+def test_check_exit_status_follows_the_verdict(capsys, params_file, tmp_path):
+    """0 when every criterion passes (German low), 1 when one fails (FRA 4 at 160 km/h: the
+    comfort limits are exceeded over the bogies), 2 on bad input; --json carries the criteria."""
+    status, out, _ = run(capsys, ["check", params_file])
+    assert status == 0 and "design check: PASS" in out
+    status, out, _ = run(capsys, ["check", params_file, "--track", "FRA4", "--json"])
+    assert status == 1
+    result = json.loads(out)
+    assert result["passed"] is False
+    failed = [c for c in result["criteria"] if c["passed"] is False]
+    assert failed and all({"name", "value", "limit", "unit", "passed", "speed", "track"}
+                          <= set(c) for c in failed)
+    for argv, word in ((["--track", "FRA9"], "--track"), (["--speeds", "0.5"], "--speeds"),
+                       (["--elements", "400"], "--elements")):
+        status, _, err = run(capsys, ["check", params_file, *argv])
+        assert status == 2 and word in err and len(err.strip().splitlines()) == 1

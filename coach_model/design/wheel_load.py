@@ -54,6 +54,7 @@ import numpy as np
 
 from .._threads import model_dofs, small_blas
 from ..comfort.ride import simpson_weights
+from ..constants import STANDARD_GRAVITY, TWO_PI
 from ..errors import ParameterError
 from ..model.assembly import CoachModel
 from ..parameters import CoachParameters
@@ -64,11 +65,6 @@ from ..track.spectra import TrackSpectrum
 from ..validation import check_bool, check_speed
 
 __all__ = ["STANDARD_GRAVITY", "WHEEL_FORCE_NAMES", "static_axle_loads", "wheel_force_response"]
-
-#: Standard acceleration of gravity [m/s^2] (CGPM 1901, ISO 80000-3).
-STANDARD_GRAVITY = 9.80665
-
-_TWO_PI = 2.0 * np.pi
 
 #: Names of the dynamic wheel-rail forces of :func:`wheel_force_response`, axles 1 to 4.
 WHEEL_FORCE_NAMES = ("wheel_force_1", "wheel_force_2", "wheel_force_3", "wheel_force_4")
@@ -155,7 +151,7 @@ def wheel_force_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: f
     deflection = random_response(model, spectrum, speed=v, outputs=names,
                                  frequency_range_hz=frequency_range_hz, modes=damped)
     f = deflection.frequencies_hz
-    omega = _TWO_PI * f
+    omega = TWO_PI * f
     if rigid:
         H = frequency_response(model, f, outputs=names, speed=v, modes=damped).values
         x = np.asarray(model.axle_positions)
@@ -168,7 +164,7 @@ def wheel_force_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: f
         c = params.contact_damping
         gain = params.contact_stiffness**2 + (omega * c) ** 2
         psd = gain[:, None] * np.asarray(deflection.psd)
-    mean_square = _TWO_PI * (simpson_weights(f) @ psd)  # psd per rad/s, weights in Hz
+    mean_square = TWO_PI * (simpson_weights(f) @ psd)  # psd per rad/s, weights in Hz
     rms = np.sqrt(np.maximum(mean_square, 0.0))
     for array in (psd, rms):
         array.setflags(write=False)
