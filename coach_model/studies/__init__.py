@@ -1,0 +1,1 @@
+"""Parameter studies of the coach: sensitivities, the thesis's comparisons, sweeps."""
