@@ -10,19 +10,26 @@ Requires plotly (``pip install coach_model[notebooks]``).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 import plotly.graph_objects as go
 
+from ..comfort.en12299 import MEAN_COMFORT_SCALE
+from ..comfort.iso2631 import COMFORT_REACTION_BANDS
 from ..comfort.record import RecordComfort
 from ..comfort.ride import MEASURE_UNITS, MEASURES, ComfortSpeedStudy, RideComfort
 from ..comfort.weightings import WEIGHTING_NAMES, weighting_magnitude
 from ..errors import ParameterError
 from ..tables import select_outputs
-from .response import _COLOURS, _DASHES, KMH_PER_MS, _add, _axes, _figure, _speed_text
+from .response import _DASHES, KMH_PER_MS, _add, _axes, _figure, _speed_text
+from .style import PART_COLOURS, PartShades, add_limit_line, readable_log_axes
 
 __all__ = [
+    "COMFORT_LIMITS",
+    "comfort_limits",
     "comfort_profile_plot",
     "comfort_record_plot",
     "comfort_speed_plot",
@@ -40,6 +47,49 @@ _TITLES = {
     "n_mv_z_mean": "6 a_wb [-]",
     "sperling_wz": "Sperling Wz [-]",
 }
+
+
+def _sperling_scale() -> tuple[tuple[float, str], ...]:
+    from ..comfort.sperling import RIDE_QUALITY_SCALE
+
+    return tuple((value, f"Wz {value:g}: {word}") for value, word in RIDE_QUALITY_SCALE)
+
+
+#: Criterion lines of each measure: (value, label) [the measure's unit]. a_w: the lower bound
+#: of each ISO 2631-1 Annex C reaction band; N_MV,z: the EN 12299 scale's bounds; Wz: Sperling's
+#: ride-quality scale points.
+COMFORT_LIMITS: dict[str, tuple[tuple[float, str], ...]] = {
+    "a_wb": tuple((low, f"{low:g} m/s^2: {word}") for low, _high, word in COMFORT_REACTION_BANDS
+                  if low > 0),
+    "n_mv_z": tuple((upper, f"N = {upper:g}: {word} below")
+                    for upper, word in MEAN_COMFORT_SCALE if math.isfinite(upper)),
+    "sperling_wz": _sperling_scale(),
+}
+COMFORT_LIMITS["a_wk"] = COMFORT_LIMITS["a_wb"]
+COMFORT_LIMITS["n_mv_z_mean"] = COMFORT_LIMITS["n_mv_z"]
+
+
+def comfort_limits(measure: str, largest: float) -> list[tuple[float, str]]:
+    """The criterion lines worth drawing for values up to ``largest``.
+
+    Parameters
+    ----------
+    measure : str
+        One of :data:`coach_model.comfort.MEASURES`.
+    largest : float
+        The largest value drawn [the measure's unit].
+
+    Returns
+    -------
+    list of (float, str)
+        Every limit of :data:`COMFORT_LIMITS` below ``largest`` and the first one above it
+        (so that the plot shows the band the values are in and the next limit), in increasing
+        order; empty for a measure without limits (the unweighted r.m.s.).
+    """
+    limits = COMFORT_LIMITS.get(_measures(measure)[0], ())
+    below = [limit for limit in limits if limit[0] <= largest]
+    above = [limit for limit in limits if limit[0] > largest][:1]
+    return below + above
 
 
 def _measures(measures: Any) -> list[str]:
@@ -87,7 +137,7 @@ def comfort_profile_plot(comfort: RideComfort, *,
     floor = [k for k, x in enumerate(comfort.positions) if x is not None]
     seat = [k for k, x in enumerate(comfort.positions) if x is None]
     for row, m in enumerate(chosen, start=1):
-        colour = _COLOURS[(row - 1) % len(_COLOURS)]
+        colour = PART_COLOURS["body"]
         _add(figure, go.Scatter(x=comfort.profile_positions, y=comfort.profile(m), mode="lines",
                                 name=f"{m} along the floor", line={"color": colour},
                                 legendgroup=m), row, n)
@@ -101,10 +151,15 @@ def comfort_profile_plot(comfort: RideComfort, *,
             x_seat = float(comfort.seat_position)
             _add(figure, go.Scatter(x=[x_seat], y=[values[seat[0]]], mode="markers",
                                     name=f"{m} at the seat (x = {x_seat:g} m)",
-                                    marker={"color": colour, "size": 12, "symbol": "diamond"},
+                                    marker={"color": PART_COLOURS["seat"], "size": 12,
+                                            "symbol": "diamond"},
                                     legendgroup=m), row, n)
     _axes(figure, n, x_title="position along the body from the leading end [m]",
           y_titles=[_TITLES[m] for m in chosen], log_x=False, log_y=False)
+    for row, m in enumerate(chosen, start=1):
+        largest = max(float(np.max(comfort.profile(m))), float(np.max(comfort.measure(m))))
+        for value, text in comfort_limits(m, largest):
+            add_limit_line(figure, value, text, axis="y", row=row if n > 1 else None)
     phase = ", axles in phase" if comfort.in_phase else ""
     figure.update_layout(title={"text": f"Comfort along the body, {comfort.spectrum_name}, "
                                         f"{_speed_text(comfort.speed)}{phase}; band "
@@ -144,15 +199,20 @@ def comfort_speed_plot(study: ComfortSpeedStudy, *, measure: str = "n_mv_z",
     chosen = select_outputs(study.names, outputs)
     values = study.measure(m)
     figure = _figure(1)
+    shades = PartShades()
+    colours = {name: shades(study.places[study.names.index(name)]) for name in chosen}
     for j, track in enumerate(study.tracks):
-        for i, name in enumerate(chosen):
+        for name in chosen:
             k = study.names.index(name)
             figure.add_trace(go.Scatter(
                 x=study.speeds, y=values[j, :, k], mode="lines+markers",
                 name=f"{study.places[k]}, {track}",
-                line={"color": _COLOURS[i % len(_COLOURS)], "dash": _DASHES[j % len(_DASHES)]}))
+                line={"color": colours[name], "dash": _DASHES[j % len(_DASHES)]}))
     _axes(figure, 1, x_title="speed [m/s] (and km/h)", y_titles=[_TITLES[m]], log_x=False,
           log_y=False)
+    columns = [study.names.index(name) for name in chosen]
+    for value, text in comfort_limits(m, float(np.max(values[:, :, columns]))):
+        add_limit_line(figure, value, text, axis="y")
     figure.update_xaxes(tickmode="array", tickvals=list(study.speeds),
                         ticktext=[f"{v:g}<br>{KMH_PER_MS * v:.0f} km/h" for v in study.speeds])
     unit = MEASURE_UNITS[MEASURES.index(m)]
@@ -195,9 +255,10 @@ def weighted_spectrum_plot(comfort: RideComfort, *, outputs: Sequence[str] | str
     f = comfort.frequencies_hz
     gain = weighting_magnitude(weighting, f) ** 2
     figure = _figure(1)
-    for i, name in enumerate(chosen):
+    shades = PartShades()
+    for name in chosen:
         k = comfort.names.index(name)
-        colour = _COLOURS[i % len(_COLOURS)]
+        colour = shades(comfort.places[k])
         psd = comfort.psd_per_hz[:, k]
         figure.add_trace(go.Scatter(x=f, y=psd, mode="lines", name=f"{comfort.places[k]}",
                                     line={"color": colour}))
@@ -210,7 +271,7 @@ def weighted_spectrum_plot(comfort: RideComfort, *, outputs: Sequence[str] | str
                                         f"weighted, {comfort.spectrum_name}, "
                                         f"{_speed_text(comfort.speed)}"},
                          legend={"title": {"text": "place"}})
-    return figure
+    return readable_log_axes(figure)
 
 
 def comfort_record_plot(comfort: RecordComfort, *,
@@ -244,9 +305,10 @@ def comfort_record_plot(comfort: RecordComfort, *,
     figure = _figure(1)
     time = comfort.comfort_time_s
     n_mv = comfort.measure("n_mv_z")
-    for i, name in enumerate(chosen):
+    shades = PartShades()
+    for name in chosen:
         k = comfort.index(name)
-        colour = _COLOURS[i % len(_COLOURS)]
+        colour = shades(name)
         figure.add_trace(go.Scatter(x=time, y=comfort.cc_z(name), mode="lines",
                                     name=f"Cc_z, {name}", line={"color": colour}))
         level = float(n_mv[k]) / 6.0

@@ -29,6 +29,7 @@ import numpy as np
 import plotly.graph_objects as go
 from numpy.typing import NDArray
 
+from ..design import FIRST_BENDING_MINIMUM_HZ
 from ..errors import ParameterError
 from ..modal import DampedModes, UndampedModes
 from ..tables import (
@@ -38,6 +39,7 @@ from ..tables import (
     mode_frequencies_hz,
     mode_table,
 )
+from .style import add_limit_line, readable_log_axes
 
 __all__ = [
     "DEFAULT_MODE_COUNT",
@@ -372,4 +374,6 @@ def frequency_comparison_plot(modes_by_name: Mapping[str, Modes], *,
         yaxis_type="log" if log_y else "linear",
         template="plotly_white",
     )
-    return figure
+    add_limit_line(figure, FIRST_BENDING_MINIMUM_HZ,
+                   f"{FIRST_BENDING_MINIMUM_HZ:g} Hz: first bending minimum", axis="y")
+    return readable_log_axes(figure, decades=3)

@@ -39,6 +39,7 @@ from ..response.time_response import TimeResponse
 from ..tables import common_outputs, random_cases, select_outputs
 from ..track.spectra import TrackSpectrum
 from ..validation import check_bool
+from .style import PartShades, readable_log_axes
 
 __all__ = [
     "KMH_PER_MS",
@@ -173,10 +174,11 @@ def frequency_response_plot(fr: FrequencyResponse, *,
         values = fr.phase
         y_titles = ["phase of H [rad]"]
     figure = _figure(len(distinct))
-    for i, (k, row) in enumerate(zip(columns, rows, strict=True)):
+    colour = PartShades()
+    for k, row in zip(columns, rows, strict=True):
         trace = go.Scatter(x=fr.frequencies_hz, y=values[:, k], mode="lines",
                            name=f"{fr.names[k]} [{fr.units[k]}]",
-                           line={"color": _COLOURS[i % len(_COLOURS)]})
+                           line={"color": colour(fr.names[k])})
         _add(figure, trace, row, len(distinct))
     _axes(figure, len(distinct), x_title="frequency [Hz]", y_titles=y_titles, log_x=log_x,
           log_y=log_y)
@@ -187,7 +189,7 @@ def frequency_response_plot(fr: FrequencyResponse, *,
     figure.update_layout(title={"text": f"Frequency response ({quantity}) from the {source}, "
                                         f"{delays}"},
                          legend={"title": {"text": "output [unit of H]"}})
-    return figure
+    return readable_log_axes(figure)
 
 
 # --- random response ------------------------------------------------------------------------
@@ -247,16 +249,18 @@ def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
     distinct, rows = _panels([first.unit(name) for name in chosen])
     per_text = "Hz" if per == "hz" else "(rad/s)"
     figure = _figure(len(distinct))
+    shades = PartShades()
+    colours = {name: shades(name) for name in chosen}
     for j, (label, response) in enumerate(cases.items()):
         x = response.frequencies_hz if per == "hz" else response.angular_frequencies
         psd = response.psd_per_hz if per == "hz" else response.psd
-        for i, (name, row) in enumerate(zip(chosen, rows, strict=True)):
+        for name, row in zip(chosen, rows, strict=True):
             k = response.names.index(name)
             unit = response.units[k]
             prefix = f"{label}: " if label else ""
             trace = go.Scatter(x=x, y=psd[:, k], mode="lines",
                                name=f"{prefix}{name}, {_rms_text(float(response.rms[k]), unit)}",
-                               line={"color": _COLOURS[i % len(_COLOURS)],
+                               line={"color": colours[name],
                                      "dash": _DASHES[j % len(_DASHES)]})
             _add(figure, trace, row, len(distinct))
     x_title = "frequency [Hz]" if per == "hz" else "angular frequency [rad/s]"
@@ -264,7 +268,7 @@ def psd_plot(responses: RandomResponse | Mapping[str, RandomResponse], *,
     _axes(figure, len(distinct), x_title=x_title, y_titles=y_titles, log_x=log_x, log_y=log_y)
     figure.update_layout(title={"text": _random_title(cases)},
                          legend={"title": {"text": "output, r.m.s."}})
-    return figure
+    return readable_log_axes(figure)
 
 
 def _finite_array(key: str, value: Any, *, ndim: int, positive: bool, unit: str
@@ -337,9 +341,10 @@ def rms_plot(speeds: ArrayLike, rms_values: ArrayLike, *, outputs: Sequence[str]
     v, values = v[order], values[order]
     distinct, rows = _panels(units)
     figure = _figure(len(distinct))
+    colour = PartShades()
     for i, (name, row) in enumerate(zip(names, rows, strict=True)):
         trace = go.Scatter(x=v, y=values[:, i], mode="lines+markers", name=name,
-                           line={"color": _COLOURS[i % len(_COLOURS)]})
+                           line={"color": colour(name)})
         _add(figure, trace, row, len(distinct))
     _axes(figure, len(distinct), x_title="speed [m/s] (and km/h)",
           y_titles=[f"r.m.s. [{unit}]" for unit in distinct], log_x=False, log_y=False)
@@ -445,9 +450,10 @@ def time_history_plot(response: TimeResponse, *, outputs: Sequence[str] | str | 
             series.append((f"track under axle {i + 1}", "m", response.track_displacement[:, i]))
     distinct, rows = _panels([unit for _name, unit, _y in series])
     figure = _figure(len(distinct))
-    for i, ((name, unit, y), row) in enumerate(zip(series, rows, strict=True)):
+    colour = PartShades()
+    for (name, unit, y), row in zip(series, rows, strict=True):
         trace = go.Scatter(x=response.time, y=y, mode="lines", name=f"{name} [{unit}]",
-                           line={"color": _COLOURS[i % len(_COLOURS)]})
+                           line={"color": colour(name)})
         _add(figure, trace, row, len(distinct))
     kinds = {"m/s^2": "acceleration", "m/s": "velocity", "m": "displacement"}
     y_titles = [f"{kinds.get(u, 'output')} [{u}]" for u in distinct]
@@ -568,7 +574,7 @@ def track_spectrum_plot(spectra: TrackSpectrum | Sequence[TrackSpectrum]
         legend={"title": {"text": "spectrum"}},
         template="plotly_white",
     )
-    return figure
+    return readable_log_axes(figure, decades=8)
 
 
 # --- live figures -----------------------------------------------------------------------------
