@@ -49,7 +49,11 @@ def test_main_job_command_runs(tmp_path):
     env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"])
     result = subprocess.run(" && ".join(steps[1:]), shell=True, cwd=tmp_path, env=env,
                             capture_output=True, text=True, check=False)
-    assert result.returncode == 0, result.stderr
+    # every step before the design check must succeed (&&); the last step's status is the
+    # design check's verdict: 0 every criterion passes, 1 one fails (the preset fails Sperling's
+    # Wz <= 2.5 over the bogies on German high-interference track), never 2 (bad input)
+    assert result.returncode in (0, 1), result.stderr
     assert "first body bending" in result.stdout
-    assert "PASS" in result.stdout
-    assert "seat_acceleration" in result.stdout
+    assert "seat_acceleration" in result.stdout and "worst along the floor" in result.stdout
+    verdict = "design check: PASS" if result.returncode == 0 else "design check: FAIL"
+    assert verdict in result.stdout
