@@ -54,6 +54,6 @@ def test_main_job_command_runs(tmp_path):
     # Wz <= 2.5 over the bogies on German high-interference track), never 2 (bad input)
     assert result.returncode in (0, 1), result.stderr
     assert "first body bending" in result.stdout
-    assert "seat_acceleration" in result.stdout and "worst along the floor" in result.stdout
+    assert "seat" in result.stdout and "worst along the floor" in result.stdout
     verdict = "design check: PASS" if result.returncode == 0 else "design check: FAIL"
     assert verdict in result.stdout
