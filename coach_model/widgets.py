@@ -346,6 +346,25 @@ class LivePanel:
     Built by :func:`modes_panel` or :func:`comfort_panel`; display it in a notebook cell (it is
     its own widget's representation).
 
+    Parameters
+    ----------
+    params : CoachParameters
+        The coach the sliders start from.
+    compute : callable
+        ``compute(values) -> result`` for the sliders' values (dict by key, SI units).
+    render : callable
+        ``render(panel, result)``: updates the figure's trace data, the text and the table.
+    figure : plotly.graph_objects.FigureWidget
+        The live figure, built once.
+    initial : object
+        ``compute({})``, drawn at once.
+    keys : sequence of str
+        Coach parameters on sliders.
+    speed : float or None
+        Starting speed [m/s] of a speed slider; None for none.
+    schedule : callable or None
+        As :class:`Coalescer`.
+
     Attributes
     ----------
     params : CoachParameters
