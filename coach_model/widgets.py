@@ -48,9 +48,13 @@ __all__ = [
     "coach_from_cell",
     "comfort_panel",
     "comfort_table_html",
+    "dof_rows",
+    "dof_table_html",
     "export_buttons",
     "export_results",
     "modes_panel",
+    "parameter_rows",
+    "parameter_table_html",
 ]
 
 #: The coach parameters the panels put on sliders, in order.
@@ -199,6 +203,105 @@ def coach_from_cell(*, preset_name: str = "modern_coach", params_path: str | Non
             raise ParameterError("tracks", name, error.allowed) from None
     return CellSetup(params=params, model=model, speeds=checked_speeds, tracks=tuple(names),
                      overrides=changes, source=source)
+
+
+def parameter_rows(setup: CellSetup) -> list[dict[str, Any]]:
+    """The coach's parameters with units, meanings and sources, one dict per parameter.
+
+    Parameters
+    ----------
+    setup : CellSetup
+        From :func:`coach_from_cell`.
+
+    Returns
+    -------
+    list of dict
+        Keys ``key``, ``value`` [SI, see ``unit``], ``unit``, ``meaning`` and ``source``: "override
+        in the parameters cell", the preset's stated source
+        (:data:`coach_model.presets.MODERN_COACH_TABLE`) when the value is the preset's, else the
+        parameters file or "default".
+    """
+    from .presets import MODERN_COACH_TABLE
+
+    params = setup.params
+    rows = []
+    for key, info in PARAMETER_INFO.items():
+        value = getattr(params, key)
+        if key in setup.overrides:
+            source = "override in the parameters cell"
+        elif key in MODERN_COACH_TABLE and MODERN_COACH_TABLE[key][0] == value \
+                and setup.source.startswith("preset"):
+            source = MODERN_COACH_TABLE[key][2]
+        elif setup.source.startswith("parameters file"):
+            source = setup.source
+        else:
+            source = "default"
+        rows.append({"key": key, "value": value, "unit": info["unit"],
+                     "meaning": info["meaning"], "source": source})
+    return rows
+
+
+def parameter_table_html(setup: CellSetup) -> str:
+    """:func:`parameter_rows` as an HTML table.
+
+    Parameters
+    ----------
+    setup : CellSetup
+        From :func:`coach_from_cell`.
+
+    Returns
+    -------
+    str
+    """
+    from .tables import html_table
+
+    rows = [[r["key"], "None" if r["value"] is None else f"{r['value']:.6g}", r["unit"],
+             r["meaning"], r["source"]] for r in parameter_rows(setup)]
+    return html_table(["parameter", "value", "unit", "meaning", "source"], rows)
+
+
+def dof_rows(model: CoachModel) -> list[dict[str, Any]]:
+    """The model's degrees of freedom, with the part of the coach each belongs to.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model.
+
+    Returns
+    -------
+    list of dict
+        Keys ``index`` (0-based), ``dof`` (the label; w [m] and theta [rad] of a beam node, or
+        bounce [m] and pitch [rad]), ``part`` ("body", "bogies", "axles", "seat") and ``unit``.
+    """
+    rows = []
+    parts = {int(k): "body" for k in model.body_dofs}
+    parts.update({int(k): "bogies" for k in np.ravel(model.bogie_dofs)})
+    parts.update({int(k): "axles" for k in model.axle_dofs})
+    if model.seat_dof is not None:
+        parts[model.seat_dof] = "seat"
+    for k, label in enumerate(model.dofs):
+        unit = "rad" if ("theta" in label or "pitch" in label) else "m"
+        rows.append({"index": k, "dof": label, "part": parts[k], "unit": unit})
+    return rows
+
+
+def dof_table_html(model: CoachModel) -> str:
+    """:func:`dof_rows` as an HTML table.
+
+    Parameters
+    ----------
+    model : CoachModel
+        The model.
+
+    Returns
+    -------
+    str
+    """
+    from .tables import html_table
+
+    return html_table(["index", "DOF", "part", "unit"],
+                      [[str(r["index"]), r["dof"], r["part"], r["unit"]] for r in dof_rows(model)])
 
 
 # --- coalescing ---------------------------------------------------------------------------------
