@@ -1,0 +1,243 @@
+"""One design's objective and constraints, computed cheaply (the optimiser's inner loop).
+
+Per design: the parameters are replaced (validated), the model built once, its damped modes
+computed once, and per track and speed ONE random response of every output the objective and
+the constraints need (floor and seat accelerations, secondary, primary and contact deflections);
+the comfort indices, the 3-sigma travels and the dynamic wheel loads are then formed from its
+PSDs with the same formulas as :func:`coach_model.design.design_check` (tested equal to it).
+The undamped modes are computed only when ``first_bending`` is a constraint, the 2n-element mesh
+only when ``mesh_convergence`` is.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._threads import limit_blas
+from ..comfort.ride import MEASURES as _RIDE_MEASURES
+from ..comfort.ride import _indices, simpson_weights
+from ..constants import TWO_PI
+from ..design.check import SIGMA_FACTOR
+from ..design.limits import LIMITS
+from ..design.wheel_load import static_axle_loads, wheel_force_response
+from ..errors import ParameterError
+from ..modal.modes import damped_modes, undamped_modes
+from ..model.assembly import build_model
+from ..parameters import CoachParameters
+from ..response.random import random_response
+from ..track.spectra import TrackSpectrum
+
+#: The comfort indices an objective may be (larger is worse for each).
+COMFORT_MEASURES = ("n_mv_z", "sperling_wz", "a_wb", "a_wk")
+#: The places a comfort index is evaluated at.
+PLACES = ("floor over pivot 1", "floor at centre", "floor over pivot 2", "seat")
+_FLOOR = PLACES[:3]
+_SECONDARY = ("secondary_deflection_1", "secondary_deflection_2")
+_PRIMARY = tuple(f"primary_deflection_{i}" for i in range(1, 5))
+_CONTACT = tuple(f"contact_deflection_{i}" for i in range(1, 5))
+
+
+def default_places(measure: str, seat: bool) -> tuple[str, ...]:
+    """The design check's places of a comfort measure (the seat for Wk, else the floor)."""
+    if measure == "a_wk" and seat:
+        return ("seat",)
+    return _FLOOR
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One design's numbers (internal).
+
+    ``objective_terms`` [objective unit] per (track, speed, place); ``objective`` their worst or
+    mean; ``margins`` the constraints' normalised margins ``(value - limit) / limit`` (sense
+    ``>=``) or ``(limit - value) / limit`` (sense ``<=``) [-], >= 0 feasible, one per
+    criterion instance in a fixed order; ``ok`` False when the design could not be built.
+    """
+
+    objective_terms: np.ndarray
+    objective: float
+    margins: np.ndarray
+    values: dict[str, np.ndarray]
+    ok: bool
+    error: str = ""
+
+    @property
+    def violation(self) -> float:
+        """Largest normalised violation, 0 when feasible [-]."""
+        return float(max(0.0, -np.min(self.margins))) if self.margins.size else 0.0
+
+
+class Evaluator:
+    """Objective and constraints of designs ``base.replace(**dict(zip(names, x)))`` (internal).
+
+    Every distinct design is computed once (an LRU cache keyed on the bytes of ``x``: the
+    global search asks for the constraints and then the objective of the same member) and
+    recorded, in order, in ``records`` as ``(x, objective, violation, phase)``.
+    """
+
+    def __init__(self, base: CoachParameters, names: Sequence[str], *, objective: str,
+                 aggregate: str, places: Sequence[str], constraints: Mapping[str, float],
+                 spectra: Sequence[TrackSpectrum], speeds: Sequence[float], body: str,
+                 n_elements: int, seat: bool, cache_size: int = 512) -> None:
+        self.base = base
+        self.names = tuple(names)
+        self.objective_name = objective
+        self.aggregate = aggregate
+        self.places = tuple(places)
+        self.constraints = dict(constraints)
+        self.spectra = list(spectra)
+        self.speeds = tuple(speeds)
+        self.body = body
+        self.n_elements = n_elements
+        self.seat = seat
+        self.phase = "global"
+        self.records: list[tuple[np.ndarray, float, float, str]] = []
+        self._cache: OrderedDict[bytes, Evaluation] = OrderedDict()
+        self._cache_size = cache_size
+        comfort = [k for k in self.constraints if k in COMFORT_MEASURES]
+        self._comfort_places = {k: default_places(k, seat) for k in comfort}
+        needed = set(self.places)
+        for k in comfort:
+            needed.update(self._comfort_places[k])
+        self._acc_places = [p for p in PLACES if p in needed]
+        self._n_margins: int | None = None
+
+    # -- designs ---------------------------------------------------------------------------
+    def params(self, x: np.ndarray) -> CoachParameters:
+        """The design of the variable values ``x`` [their units]."""
+        return self.base.replace(**{n: float(v) for n, v in zip(self.names, x, strict=True)})
+
+    def __call__(self, x: np.ndarray) -> Evaluation:
+        x = np.asarray(x, dtype=float)
+        key = x.tobytes()
+        hit = self._cache.get(key)
+        if hit is not None:
+            self._cache.move_to_end(key)
+            return hit
+        result = self._evaluate(x)
+        self._cache[key] = result
+        if len(self._cache) > self._cache_size:
+            self._cache.popitem(last=False)
+        self.records.append((x.copy(), result.objective, result.violation, self.phase))
+        return result
+
+    def _evaluate(self, x: np.ndarray) -> Evaluation:
+        try:
+            params = self.params(x)
+            model = build_model(params, body=self.body,  # type: ignore[arg-type]
+                                n_elements=self.n_elements, seat=self.seat)
+        except ParameterError as error:  # a combination the coach refuses (e.g. buckling)
+            return self._failed(str(error))
+        with limit_blas(model.n_dof):
+            return self._evaluate_model(model, params)
+
+    def _failed(self, message: str) -> Evaluation:
+        n = self._n_margins if self._n_margins is not None else self._count_margins()
+        return Evaluation(objective_terms=np.full(1, np.inf), objective=np.inf,
+                          margins=np.full(n, -1.0), values={}, ok=False, error=message)
+
+    def _count_margins(self) -> int:
+        x = np.array([getattr(self.base, n) for n in self.names], dtype=float)
+        self._n_margins = int(self._evaluate(x).margins.size)  # the base design builds
+        return self._n_margins
+
+    def _evaluate_model(self, model: Any, params: CoachParameters) -> Evaluation:
+        keys = self.constraints
+        values: dict[str, list[float]] = {k: [] for k in keys}
+        if "first_bending" in keys or "mesh_convergence" in keys:
+            f1 = _first_bending(undamped_modes(model))
+            values.setdefault("first_bending", [])
+            if "first_bending" in keys:
+                values["first_bending"].append(np.nan if f1 is None else f1)
+            if "mesh_convergence" in keys:
+                fine = _first_bending(undamped_modes(build_model(
+                    params, body="beam", n_elements=2 * self.n_elements, seat=self.seat)))
+                values["mesh_convergence"].append(
+                    np.nan if f1 is None or fine is None else abs(f1 - fine) / fine)
+        damped = damped_modes(model)
+        L = params.body_length
+        p1, p2 = params.bogie_positions
+        where = {"floor over pivot 1": f"body_acceleration@{p1!r}",
+                 "floor at centre": f"body_acceleration@{0.5 * L!r}",
+                 "floor over pivot 2": f"body_acceleration@{p2!r}",
+                 "seat": "seat_acceleration"}
+        outputs = [where[p] for p in self._acc_places]
+        n_acc = len(outputs)
+        if "secondary_travel" in keys:
+            outputs += _SECONDARY
+        if "primary_travel" in keys:
+            outputs += _PRIMARY
+        rigid = not model.axle_dofs.size
+        wheel = "wheel_load_ratio" in keys
+        if wheel and not rigid:
+            outputs += _CONTACT
+        q0 = static_axle_loads(params, seat=self.seat) if wheel else None
+        terms: list[float] = []
+        for spectrum in self.spectra:
+            for v in self.speeds:
+                response = random_response(model, spectrum, speed=v, outputs=outputs,
+                                           modes=damped)
+                column = {name: k for k, name in enumerate(response.names)}
+                if n_acc:
+                    indices = _indices(response.frequencies_hz,
+                                       np.asarray(response.psd_per_hz)[:, :n_acc])
+                    row = {m: indices[_RIDE_MEASURES.index(m)] for m in COMFORT_MEASURES}
+                    terms += [float(row[self.objective_name][self._acc_places.index(p)])
+                              for p in self.places]
+                    for k, places in self._comfort_places.items():
+                        values[k] += [float(row[k][self._acc_places.index(p)]) for p in places]
+                rms = np.asarray(response.values)
+                if "secondary_travel" in keys:
+                    values["secondary_travel"] += [SIGMA_FACTOR * float(rms[column[n]])
+                                                   for n in _SECONDARY]
+                if "primary_travel" in keys:
+                    values["primary_travel"] += [SIGMA_FACTOR * float(rms[column[n]])
+                                                 for n in _PRIMARY]
+                if wheel:
+                    assert q0 is not None
+                    force = _wheel_rms(model, params, spectrum, v, damped, response, column,
+                                       rigid)
+                    values["wheel_load_ratio"] += [SIGMA_FACTOR * float(force[i]) / q0[i]
+                                                   for i in range(4)]
+        objective_terms = np.array(terms)
+        objective = (float(np.max(objective_terms)) if self.aggregate == "worst"
+                     else float(np.mean(objective_terms)))
+        margins = []
+        arrays = {}
+        for k, limit in keys.items():
+            value = np.array(values[k], dtype=float)
+            arrays[k] = value
+            sign = 1.0 if LIMITS[k].sense == ">=" else -1.0
+            margin = sign * (value - limit) / limit
+            margins.append(np.where(np.isnan(margin), -1.0, margin))  # not identified: fails
+        margin_array = np.concatenate(margins) if margins else np.zeros(0)
+        if self._n_margins is None:
+            self._n_margins = int(margin_array.size)
+        return Evaluation(objective_terms=objective_terms, objective=objective,
+                          margins=margin_array, values=arrays, ok=True)
+
+
+def _first_bending(modes: Any) -> float | None:
+    """The first bending frequency [Hz], None when not identified or not resolved."""
+    i = modes.first_bending_index
+    if i is None or not bool(modes.resolved[i]):
+        return None
+    return float(modes.first_bending_frequency_hz)
+
+
+def _wheel_rms(model: Any, params: CoachParameters, spectrum: TrackSpectrum, v: float,
+               damped: Any, response: Any, column: Mapping[str, int], rigid: bool
+               ) -> np.ndarray:
+    """r.m.s. dynamic wheel force per axle [N], as :func:`wheel_force_response`."""
+    if rigid:
+        return np.asarray(wheel_force_response(model, spectrum, speed=v, modes=damped).values)
+    f = response.frequencies_hz
+    omega = TWO_PI * f
+    gain = params.contact_stiffness**2 + (omega * params.contact_damping) ** 2
+    psd = gain[:, None] * np.asarray(response.psd)[:, [column[n] for n in _CONTACT]]
+    return np.sqrt(np.maximum(TWO_PI * (simpson_weights(f) @ psd), 0.0))
