@@ -176,3 +176,50 @@ def test_modes_once_per_design_is_enough(coach):
                    speeds=(SPEED,), body="beam", n_elements=7, seat=True)
     got = ev(np.array([coach.secondary_damping]))
     assert got.objective == pytest.approx(comfort["seat_acceleration"][2], rel=1e-12)
+
+
+# --- the Pareto front -------------------------------------------------------------------------
+
+def test_non_dominated_keeps_the_trade_off():
+    from coach_model.optimise import non_dominated
+
+    f = [3.0, 2.0, 2.5, 1.0, 1.0, np.inf]
+    g = [1.0, 2.0, 2.5, 3.0, 4.0, 0.0]
+    assert non_dominated(f, g).tolist() == [0, 1, 3]
+
+
+def test_the_sweep_front_is_non_dominated_and_feasible(coach):
+    from coach_model.optimise import pareto_front
+
+    front = pareto_front(coach, n_points=7)
+    assert len(front) >= 3
+    assert np.all(np.diff(front.travel_values) > 0.0)
+    assert np.all(np.diff(front.objective_values) < 0.0)
+    feasible = front.cloud_feasible
+    for f, g in zip(front.objective_values, front.travel_values, strict=True):
+        dominated = ((front.cloud_objective[feasible] <= f) & (front.cloud_travel[feasible] <= g)
+                     & ((front.cloud_objective[feasible] < f) | (front.cloud_travel[feasible] < g)))
+        assert not dominated.any()
+    i = front.best_within(0.006)
+    check = design_check(front.designs[i], limits={"secondary_travel": 0.006})
+    assert check.passed
+    assert max(c.value for c in check.select("secondary_travel")) == pytest.approx(
+        front.travel_values[i], rel=1e-12)
+    json.dumps(front.to_dict(), allow_nan=False)
+    with pytest.raises(ParameterError) as info:
+        pareto_front(coach, travel="n_mv_z")
+    assert info.value.key == "travel"
+
+
+def test_pareto_plot_draws_the_front(coach):
+    pytest.importorskip("plotly")
+    from coach_model.optimise import pareto_front, pareto_plot
+
+    front = pareto_front(coach, {"secondary_damping": C_BOUNDS}, n_points=9)
+    fig = pareto_plot(front, chosen=[0])
+    names = [trace.name for trace in fig.data]
+    assert "chosen" in names and "base design" in names
+    np.testing.assert_allclose(fig.data[names.index("Pareto front (sweep)")].x,
+                               1e3 * front.travel_values)
+    with pytest.raises(ParameterError):
+        pareto_plot(front, chosen=[len(front)])

@@ -19,6 +19,8 @@ from .optimise import (
     OptimisationResult,
     optimise,
 )
+from .pareto import TRAVELS, ParetoFront, non_dominated, pareto_front
+from .plots import pareto_plot
 
 __all__ = [
     "ACTIVE_TOLERANCE",
@@ -27,6 +29,11 @@ __all__ = [
     "DEFAULT_MAXITER",
     "DEFAULT_POPSIZE",
     "OBJECTIVES",
+    "TRAVELS",
     "OptimisationResult",
+    "ParetoFront",
+    "non_dominated",
     "optimise",
+    "pareto_front",
+    "pareto_plot",
 ]
