@@ -47,9 +47,10 @@ serial, its random numbers come from ``numpy.random.default_rng(seed)``, and the
 runs single-threaded on these sizes).
 
 Cost: one design costs one model, one complex eigenproblem and one random response per speed
-and track (about 4 ms for the preset's 25 DOF); :data:`DEFAULT_POPSIZE` and
-:data:`DEFAULT_MAXITER` keep a two-variable search at one speed on one track to about
-1.5 to 3 s on the project's 2-core machine (``benchmarks/bench_optimise.py``).
+and track (4 to 6 ms for the preset's 25 DOF, half a full design check); :data:`DEFAULT_POPSIZE`
+and :data:`DEFAULT_MAXITER` keep a two-variable search at one speed on one track to about 500
+designs, 2.8 to 4 s on the project's shared 2-core machine, and a one-variable search to about
+75 designs, 0.4 s (``benchmarks/bench_optimise.py``).
 """
 
 from __future__ import annotations
