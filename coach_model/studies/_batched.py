@@ -1,0 +1,507 @@
+"""Batched algebra of a parameter sweep (private): many designs of one topology at once.
+
+Every function takes arrays with a leading design (or case) axis and does for all designs what
+the public per-model functions do for one, as whole-array operations and batched LAPACK calls
+(``numpy.linalg.cholesky``, ``eigh``, ``eig``, ``solve`` loop over the stack in C). The
+results agree with the public functions to rounding (tested against them in
+``tests/test_sweep.py``); the equivalences are stated at each function.
+
+Nothing here is public API.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..comfort.en12299 import WINDOW_S, gaussian_p95_factor
+from ..comfort.ride import simpson_weights
+from ..comfort.sperling import SPECTRAL_FACTOR, sperling_weighting
+from ..comfort.weightings import WEIGHTINGS
+from ..model.elements import hermite_shape_functions
+
+TWO_PI = 2.0 * math.pi
+
+# The automatic quadrature grid of coach_model.response.random (same constants, same rule).
+_LOG_POINTS = 300
+_PEAK_POINTS = 40
+_DELAY_POINTS = 6
+_SPREAD = np.tan(np.linspace(-1.55, 1.55, 41))
+
+# Shape sampling of coach_model.modal.classify (node counts of the body's flexible part).
+_MIN_SHAPE_SAMPLES = 200
+_SAMPLES_PER_ELEMENT = 4
+_NEAR_ZERO = 1e-3
+
+#: Relative spread of undamped frequencies within which the modes form one cluster for the
+#: damping pairing [-].
+CLUSTER_TOLERANCE = 1e-4
+
+#: Relative size of an imaginary part below which an eigenvalue counts as real
+#: (as coach_model.modal.damped_modes).
+_REAL_TOLERANCE = 1e-10
+
+
+# --- undamped modes --------------------------------------------------------------------------
+
+def undamped(M: NDArray[np.float64], K: NDArray[np.float64]):
+    """Natural modes of a stack of models: ``K phi = omega^2 M phi``.
+
+    The mass-normalised problem ``L^-1 K L^-T y = omega^2 y`` (``M = L L^T``, batched
+    Cholesky), one batched ``eigh``; ``phi = L^-T y``. Returns ``(omega [rad/s], phi, Li, Kt, Y)``
+    with ``Li = L^-1``, ``Kt = Li K Li^T`` and ``Y`` the orthonormal eigenvectors of ``Kt``.
+    Raises ``numpy.linalg.LinAlgError`` naming the first design whose stiffness is not positive
+    definite (its index in the stack).
+    """
+    L = np.linalg.cholesky(M)
+    Li = np.linalg.inv(L)
+    Kt = Li @ K @ np.swapaxes(Li, 1, 2)
+    Kt = 0.5 * (Kt + np.swapaxes(Kt, 1, 2))
+    w, Y = np.linalg.eigh(Kt)
+    bad = np.flatnonzero(w[:, 0] <= 0.0)
+    if bad.size:
+        raise np.linalg.LinAlgError(f"design {int(bad[0])}: the stiffness matrix is not "
+                                    f"positive definite (eigenvalue {w[bad[0], 0]:.3g})")
+    phi = np.swapaxes(Li, 1, 2) @ Y
+    return np.sqrt(w), phi, Li, Kt, Y
+
+
+# --- first body bending ----------------------------------------------------------------------
+
+def _sampling_matrix(length: float, n_elements: int) -> NDArray[np.float64]:
+    """Dense matrix sampling the beam's displacement uniformly along the body, end included.
+
+    The samples of ``coach_model.modal.classify``: ``k = max(4, ceil(200 / N))`` per element
+    through the Hermite shape functions, then the trailing end's node.
+    """
+    n = n_elements
+    k = max(_SAMPLES_PER_ELEMENT, -(-_MIN_SHAPE_SAMPLES // n))
+    H = hermite_shape_functions(np.arange(k) / k, length / n)  # (k, 4)
+    nb = 2 * (n + 1)
+    B = np.zeros((n * k + 1, nb))
+    for e in range(n):
+        B[e * k:(e + 1) * k, 2 * e:2 * e + 4] = H
+    B[-1, nb - 2] = 1.0
+    return B
+
+
+def _count_nodes(w: NDArray[np.float64]) -> NDArray[np.intp]:
+    """Sign changes along axis 1 of each (design, mode) column, near-zero samples skipped.
+
+    The rule of ``coach_model.modal.classify``: samples below 1e-3 of the column's largest
+    magnitude take the sign of the last sample before them that is not near zero.
+    """
+    big = np.abs(w) > _NEAR_ZERO * np.max(np.abs(w), axis=1, keepdims=True)
+    signs = np.where(big, np.sign(w), 0.0)
+    index = np.arange(w.shape[1])[None, :, None]
+    last = np.maximum.accumulate(np.where(signs != 0.0, index, 0), axis=1)
+    filled = np.take_along_axis(signs, last, axis=1)
+    return np.count_nonzero(filled[:, 1:] * filled[:, :-1] < 0.0, axis=1)
+
+
+def first_bending(phi: NDArray[np.float64], M: NDArray[np.float64], lengths: NDArray[np.float64],
+                  n_elements: int, groups: dict[str, NDArray[np.intp]]) -> NDArray[np.intp]:
+    """Index of the first vertical body bending mode of each design, -1 where there is none.
+
+    The identification of :func:`coach_model.modal.classify.classify_modes`, for every design
+    at once: a mode whose kinetic energy lies mostly in the body (the largest of the body,
+    bogie, axle and seat shares), whose body displacement, split M-orthogonally into rigid
+    bounce, rigid pitch and a flexible rest, is mostly flexible, and whose flexible part has 2
+    nodes (sign changes along the body, sampled as there) is a first bending mode; the lowest in
+    frequency is THE first bending mode (the one the package names "first body bending").
+
+    Parameters: ``phi`` (n_d, n, n) mass-normalised shapes, ascending frequency; ``M`` the mass
+    matrices; ``lengths`` (n_d,) body lengths [m]; ``groups`` the DOF indices of "body",
+    "bogies", "axles", "seat".
+    """
+    n_d = phi.shape[0]
+    M_phi = M @ phi
+    density = phi * M_phi
+    shares = np.stack([density[:, idx, :].sum(axis=1) for idx in groups.values()], axis=1)
+    body_dominant = np.argmax(shares, axis=1) == 0  # (n_d, n_modes); "body" is group 0
+    nb = groups["body"].size
+    nodes_x = np.linspace(0.0, 1.0, n_elements + 1)[None, :] * lengths[:, None]
+    R = np.zeros((n_d, nb, 2))
+    R[:, 0::2, 0] = 1.0
+    R[:, 0::2, 1] = nodes_x - 0.5 * lengths[:, None]
+    R[:, 1::2, 1] = 1.0
+    Mb = M[:, :nb, :nb]
+    MR = Mb @ R
+    gram = np.swapaxes(R, 1, 2) @ MR
+    coeff = np.linalg.solve(gram, np.swapaxes(R, 1, 2) @ M_phi[:, :nb])
+    flexible = phi[:, :nb] - R @ coeff
+    e_bounce = coeff[:, 0] ** 2 * gram[:, 0, 0, None]
+    e_pitch = coeff[:, 1] ** 2 * gram[:, 1, 1, None]
+    e_flex = np.sum(flexible * (M_phi[:, :nb] - MR @ coeff), axis=1)
+    bending = body_dominant & (e_flex > np.maximum(e_bounce, e_pitch))
+    # Count the nodes of the lowest candidate of each design; where it is not a first bending
+    # (not 2 nodes), of the next one, and so on (usually once: the first candidate is it).
+    result = np.full(n_d, -1, dtype=np.intp)
+    candidates = bending.copy()
+    todo = np.flatnonzero(candidates.any(axis=1))
+    matrices: dict[float, NDArray[np.float64]] = {}
+    while todo.size:
+        modes = np.argmax(candidates[todo], axis=1)
+        shapes = flexible[todo, :, modes]  # (k, nb)
+        nodes = np.empty(todo.size, dtype=np.intp)
+        for length in np.unique(lengths[todo]):
+            rows = np.flatnonzero(lengths[todo] == length)
+            key = float(length)
+            if key not in matrices:
+                matrices[key] = _sampling_matrix(key, n_elements)
+            samples = shapes[rows] @ matrices[key].T  # (k, n_samples)
+            nodes[rows] = _count_nodes(samples[:, :, None])[:, 0]
+        hit = nodes == 2
+        result[todo[hit]] = modes[hit]
+        candidates[todo[~hit], modes[~hit]] = False
+        todo = todo[~hit]
+        todo = todo[candidates[todo].any(axis=1)]
+    return result
+
+
+# --- damped modes ----------------------------------------------------------------------------
+
+def state_eig(Kt: NDArray[np.float64], Ct: NDArray[np.float64]):
+    """Eigenvalues and right eigenvectors of the mass-normalised state matrices.
+
+    ``A' = [[0, I], [-Kt, -Ct]]`` with ``Kt = L^-1 K L^-T``, ``Ct = L^-1 C L^-T``: similar to
+    the state matrix ``[[0, I], [-M^-1 K, -M^-1 C]]`` of :func:`coach_model.damped_modes`
+    through ``T = diag(L^-T, L^-T)`` (same eigenvalues, eigenvectors ``V = T V'``). One batched
+    ``numpy.linalg.eig``. Returns ``(lam, V')``, complex, in LAPACK's order (a conjugate pair
+    adjacent, positive imaginary part first).
+    """
+    n_d, n, _ = Kt.shape
+    A = np.zeros((n_d, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -Kt
+    A[:, n:, n:] = -Ct
+    lam, V = np.linalg.eig(A)
+    return lam.astype(complex, copy=False), V.astype(complex, copy=False)
+
+
+def damped_pairing(lam: NDArray[np.complex128], V: NDArray[np.complex128],
+                   Y: NDArray[np.float64], omega: NDArray[np.float64]):
+    """Natural frequency [rad/s] and damping ratio of the damped mode paired to each real mode.
+
+    A damped *mode* is one eigenvalue of each conjugate pair (positive imaginary part) or a real
+    eigenvalue (as :class:`coach_model.modal.DampedModes`). Each undamped mode takes the damped
+    mode that resembles it most: the largest mass-weighted modal assurance criterion, one to
+    one (an assignment, as ``DampedModes.undamped_pairs``). In the mass-normalised coordinates
+    ``MAC_ij = |y_i^T v_j|^2 / (v_j^H v_j)`` with ``y`` the orthonormal undamped vectors and
+    ``v`` the displacement part of the damped ones. Where each damped mode's best undamped mode
+    is a different one (the usual case) that is the optimal assignment; otherwise
+    ``scipy.optimize.linear_sum_assignment`` decides, design by design. Within a cluster of
+    undamped frequencies closer than :data:`CLUSTER_TOLERANCE` (relative; e.g. the two bogies'
+    pitch, or axle hops 4e-6 apart on the preset) the shapes are arbitrary combinations, so the
+    cluster's damped modes are put in ascending natural frequency instead. ``omega`` (n_d, n)
+    the undamped angular frequencies, ascending [rad/s].
+
+    Returns ``(natural [rad/s], zeta [-])``, each (n_d, n), in the order of the undamped modes.
+    """
+    n_d, two_n = lam.shape
+    n = two_n // 2
+    magnitude = np.abs(lam)
+    real = np.abs(lam.imag) <= _REAL_TOLERANCE * np.maximum(magnitude, np.finfo(float).tiny)
+    is_mode = real | (lam.imag > 0.0)
+    zeta_all = -lam.real / np.maximum(magnitude, np.finfo(float).tiny)
+    top = V[:, :n, :]
+    Yt = np.swapaxes(Y, 1, 2)
+    cross_re = Yt @ np.ascontiguousarray(top.real)  # y_i^T v_j in real products
+    cross_im = Yt @ np.ascontiguousarray(top.imag)
+    mac = ((cross_re**2 + cross_im**2)
+           / np.sum(top.real**2 + top.imag**2, axis=1)[:, None, :])
+    mac = np.where(is_mode[:, None, :], mac, -1.0)
+    natural = np.empty((n_d, n))
+    zeta = np.empty((n_d, n))
+    simple = is_mode.sum(axis=1) == n  # no overdamped mode: one damped mode per undamped one
+    if simple.any():
+        rows_s = np.flatnonzero(simple)
+        cols = np.nonzero(is_mode[rows_s])[1].reshape(rows_s.size, n)  # (k, n) damped modes
+        picked = np.take_along_axis(mac[rows_s], cols[:, None, :], axis=2)  # (k, n, n)
+        best = np.argmax(picked, axis=1)  # best undamped mode of each damped mode
+        unique = np.all(np.sort(best, axis=1) == np.arange(n), axis=1)
+        good = rows_s[unique]
+        for target, source in ((natural, magnitude), (zeta, zeta_all)):
+            values = np.empty((good.size, n))
+            np.put_along_axis(values, best[unique],
+                              np.take_along_axis(source[good], cols[unique], axis=1), axis=1)
+            target[good] = values
+        simple[rows_s[~unique]] = False
+    for d in np.flatnonzero(~simple):
+        import scipy.optimize
+
+        cols = np.flatnonzero(is_mode[d])
+        r, c = scipy.optimize.linear_sum_assignment(mac[d][:, cols], maximize=True)
+        natural[d, r] = magnitude[d, cols[c]]
+        zeta[d, r] = zeta_all[d, cols[c]]
+    # Within a cluster of (nearly) equal undamped frequencies the shapes, hence the MAC, do not
+    # tell the modes apart: the cluster's damped modes go in ascending natural frequency.
+    cluster = np.concatenate([np.zeros((n_d, 1), dtype=np.intp),
+                              np.cumsum(np.diff(omega, axis=1)
+                                        > CLUSTER_TOLERANCE * omega[:, 1:], axis=1)], axis=1)
+    order = np.lexsort((natural, cluster), axis=1)
+    return (np.take_along_axis(natural, order, axis=1),
+            np.take_along_axis(zeta, order, axis=1))
+
+
+def pole_pairs(lam: NDArray[np.complex128]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The 2n poles of each design grouped two by two: conjugate pairs, and real ones in turn.
+
+    Returns index arrays ``(a, b)``, each (n_d, n): pair k of design d is ``lam[d, a[d, k]]``,
+    ``lam[d, b[d, k]]``; the quadratic ``(s - p_a)(s - p_b)`` then has real coefficients.
+    """
+    n_d, two_n = lam.shape
+    n = two_n // 2
+    upper = lam.imag > 0.0
+    if np.all(upper.sum(axis=1) == n):  # no real pole: LAPACK's pairs are adjacent
+        a = np.nonzero(upper)[1].reshape(n_d, n)
+        b = a + 1
+        rows = np.arange(n_d)[:, None]
+        if np.all(lam[rows, np.minimum(b, two_n - 1)] == np.conj(lam[rows, a])):
+            return a, b
+    a = np.empty((n_d, n), dtype=np.intp)
+    b = np.empty((n_d, n), dtype=np.intp)
+    for d in range(n_d):
+        row = lam[d]
+        up = np.flatnonzero(row.imag > 0.0)
+        lower = np.flatnonzero(row.imag < 0.0)
+        reals = np.flatnonzero(row.imag == 0.0)
+        # the partner of each upper member: its conjugate
+        partner = lower[np.argmin(np.abs(row[lower][None, :] - np.conj(row[up])[:, None]),
+                                  axis=1)] if up.size else lower
+        a[d] = np.concatenate([up, reals[0::2]])
+        b[d] = np.concatenate([partner, reals[1::2]])
+    return a, b
+
+
+# --- random response: pole-pair expansion ----------------------------------------------------
+
+def pair_expansion(lam, V, Li, dof_weights, Ku, Cu):
+    """Second-order (pole-pair) form of the receptances from the track to the outputs.
+
+    The pole expansion of :class:`coach_model.response.frequency.PoleExpansion`,
+    ``H_oi(s) = sum_p r_op (u_pi + s v_pi) / (s - p) + t_oi``, summed two poles at a time:
+    ``[r_a (u_a + s v_a)(s - p_b) + r_b (u_b + s v_b)(s - p_a)] / ((s - p_a)(s - p_b))
+    = (alpha + beta s + gamma s^2) / D(s)``, ``D(s) = s^2 - S s + P``, with real
+    ``alpha, beta, gamma`` (per output and axle) and real ``S = p_a + p_b``, ``P = p_a p_b``.
+    With ``s^2 = D + S s - P`` this is ``gamma + (alpha' + beta' s) / D(s)``,
+    ``alpha' = alpha - P gamma``, ``beta' = beta + S gamma``: half the complex divisions of the
+    pole form, and real matrix products. ``r = d L^-T V'_top``,
+    ``[u v] = V'^-1 [0; L^-1 Ku | 0; L^-1 Cu]`` (one batched solve, no inverse).
+
+    Returns ``(S, P, coefficients, constant)``: S, P (n_d, n); coefficients
+    (n_d, n, 2, n_out, 4) ordered alpha', beta'; constant (n_d, n_out, 4) = sum of gamma.
+    """
+    n_d, two_n = lam.shape
+    n = two_n // 2
+    rhs = np.zeros((n_d, two_n, 8))
+    rhs[:, n:, :4] = Li @ Ku
+    rhs[:, n:, 4:] = Li @ Cu
+    modal = np.linalg.solve(V, rhs.astype(complex))  # (n_d, 2n, 8)
+    right = (dof_weights @ np.swapaxes(Li, 1, 2)) @ V[:, :n, :]  # (n_d, n_out, 2n)
+    a, b = pole_pairs(lam)
+    rows = np.arange(n_d)[:, None]
+    pa, pb = lam[rows, a], lam[rows, b]  # (n_d, n)
+    right_t = np.swapaxes(right, 1, 2)
+    ra = right_t[rows, a][..., None]  # (n_d, n, n_out, 1)
+    rb = right_t[rows, b][..., None]
+    ua, va = modal[rows, a][:, :, None, :4], modal[rows, a][:, :, None, 4:]  # (n_d, n, 1, 4)
+    ub, vb = modal[rows, b][:, :, None, :4], modal[rows, b][:, :, None, 4:]
+    pa_, pb_ = pa[..., None, None], pb[..., None, None]
+    alpha = np.real(-(ra * ua * pb_ + rb * ub * pa_))
+    beta = np.real(ra * ua + rb * ub - ra * va * pb_ - rb * vb * pa_)
+    gamma = np.real(ra * va + rb * vb)
+    S = np.real(pa + pb)
+    P = np.real(pa * pb)
+    coefficients = np.empty((n_d, n, 2, *gamma.shape[2:]))
+    coefficients[:, :, 0] = alpha - P[..., None, None] * gamma
+    coefficients[:, :, 1] = beta + S[..., None, None] * gamma
+    return S, P, coefficients, gamma.sum(axis=1)
+
+
+def quadrature_grid(poles: NDArray[np.complex128], low: float, high: float,
+                    longest_delay: float, with_density: bool):
+    """The automatic quadrature grid of :func:`coach_model.random_response` for one case.
+
+    The same rule as ``coach_model.response.random._quadrature_grid``: points equally spaced in
+    the integral ``G`` of a density made of a log part (300 points over the band), a uniform part
+    (6 points per period of the longest axle delay) and a Cauchy density of 40 points around each
+    damped pole; the inverse of ``G`` interpolated on a table of the log points and 41 points
+    around each pole. In-place arithmetic on cache-sized arrays (this is the sweep's hot loop).
+    ``poles`` (2n,) [1/s], ``low``, ``high`` [rad/s], ``longest_delay`` [s].
+
+    Returns ``(omega, xi, rho)`` (``xi``, ``rho`` None unless ``with_density``).
+    """
+    keep = (poles.imag > 0.0) & (poles.real < 0.0)
+    centres, widths = poles.imag[keep], -poles.real[keep]
+    inverse = 1.0 / widths
+    log_weight = _LOG_POINTS / math.log(high / low)
+    uniform_weight = _DELAY_POINTS * longest_delay / TWO_PI
+    table = np.concatenate([_log_points(low, high),
+                            (centres[:, None] + widths[:, None] * _SPREAD).ravel()])
+    table = np.unique(table)
+    table = np.concatenate([[low], table[(table > low) & (table < high)], [high]])
+    ones = np.full(centres.size, _PEAK_POINTS / math.pi)
+    G = _integral(table, centres, inverse, ones, log_weight, uniform_weight)
+    count = math.ceil(G[-1] - G[0]) + 1
+    count += 1 - count % 2
+    omega = np.interp(np.linspace(G[0], G[-1], count), G, table)
+    omega[0], omega[-1] = low, high
+    omega = np.unique(omega)
+    if not with_density:
+        return omega, None, None
+    x = np.subtract.outer(omega, centres)
+    x *= inverse
+    rho = np.multiply(x, x, out=np.empty_like(x))
+    rho += 1.0
+    rho *= widths
+    np.divide(1.0, rho, out=rho)
+    rho = rho @ ones
+    rho += log_weight / omega + uniform_weight
+    np.arctan(x, out=x)
+    xi = x @ ones
+    xi += log_weight * np.log(omega) + uniform_weight * omega
+    return omega, xi, rho
+
+
+@functools.lru_cache(maxsize=64)
+def _log_points(low: float, high: float) -> NDArray[np.float64]:
+    """``numpy.geomspace(low, high, 300)``, cached per band (one band per speed)."""
+    points = np.geomspace(low, high, _LOG_POINTS)
+    points.setflags(write=False)
+    return points
+
+
+def _integral(omega, centres, inverse, weights, log_weight, uniform_weight):
+    """``G(omega) = a log(omega) + u omega + (b / pi) sum_p arctan((omega - c_p) / g_p)``."""
+    x = np.subtract.outer(omega, centres)
+    x *= inverse
+    np.arctan(x, out=x)
+    G = x @ weights
+    G += log_weight * np.log(omega) + uniform_weight * omega
+    return G
+
+
+def output_spectra(omega, S, P, coefficients, constant, derivatives, delays):
+    """``|H_o(omega)|^2`` of every output for one case: the PSD per unit input PSD.
+
+    ``omega`` (n_f,) [rad/s]; ``S, P`` (n,), ``coefficients`` (n, 2, n_out, 4) and
+    ``constant`` (n_out, 4, direct track weights included) of :func:`pair_expansion`;
+    ``derivatives`` (n_out,); ``delays`` (4,) [s], axle 1 first (0). Returns (n_out, n_f),
+    frequency last (long contiguous inner loops).
+
+    The delays enter as ``exp(-j omega tau) = (1 - t^2 - 2 j t) / (1 + t^2)`` with
+    ``t = tan(omega tau / 2)`` (numpy's vectorised tan is several times faster than its sin and
+    cos of large arguments); ``1 / D(j omega)`` in real arithmetic.
+    """
+    n_f = omega.size
+    n = S.size
+    n_out = coefficients.shape[2]
+    w2 = omega * omega
+    h = np.empty((n, 2, n_f))
+    re = np.subtract.outer(P, w2)  # P - w^2, (n, n_f)
+    im = np.multiply.outer(S, omega)  # -Im D = S w
+    norm = np.multiply(re, re)
+    norm += im * im
+    np.divide(1.0, norm, out=norm)
+    np.multiply(re, norm, out=h[:, 0])  # 1/D = conj(D) / |D|^2
+    np.multiply(im, norm, out=h[:, 1])
+    Z = (coefficients.reshape(n, 2 * n_out * 4).T @ h.reshape(n, 2 * n_f)).reshape(
+        2, n_out, 4, 2, n_f)
+    y_re = Z[1, :, :, 1] * omega
+    np.subtract(Z[0, :, :, 0], y_re, out=y_re)
+    y_re += constant[:, :, None]
+    y_im = Z[1, :, :, 0] * omega
+    y_im += Z[0, :, :, 1]
+    t = np.multiply.outer(delays, 0.5 * omega)  # (4, n_f); axle 1: t = 0
+    np.tan(t, out=t)
+    t2 = t * t
+    scale = 1.0 / (1.0 + t2)
+    cos = (1.0 - t2) * scale
+    sin = 2.0 * t * scale  # exp(-j theta) = cos - j sin
+    total_re = np.sum(y_re * cos + y_im * sin, axis=1)  # (n_out, n_f)
+    total_im = np.sum(y_im * cos - y_re * sin, axis=1)
+    gain = total_re * total_re
+    gain += total_im * total_im
+    power = np.asarray(derivatives)
+    for o in np.flatnonzero(power):
+        gain[o] *= w2 ** int(power[o])
+    return gain
+
+
+def _weighting_squared(name: str, f: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``|H(j 2 pi f)|^2`` of an ISO weighting from its public stage coefficients, real arithmetic.
+
+    Equal to ``weighting_magnitude(name, f) ** 2`` (to rounding) for any array of frequencies,
+    in any order and shape.
+    """
+    w = TWO_PI * f
+    w2 = w * w
+    out = np.ones_like(f)
+    for (b0, b1, b2), (_a0, a1, a2), _kind in WEIGHTINGS[name].stages():
+        num = (b2 - b0 * w2) ** 2 + (b1 * b1) * w2
+        den = (a2 - w2) ** 2 + (a1 * a1) * w2
+        out *= num / den
+    return out
+
+
+def comfort_indices(grids, psd_per_hz):
+    """The comfort measures of :func:`coach_model.comfort.ride_comfort` for a block of cases.
+
+    The formulas of ``coach_model.comfort.ride`` (Simpson's rule over the frequency in hertz,
+    ISO Wb / Wk and Sperling's B_z weightings, the EN 12299 Gaussian 95th-percentile estimate),
+    as products of per-case weight vectors with the PSDs. ``grids`` one frequency vector [Hz]
+    per case (the first ``size`` rows of ``psd_per_hz``, (n_c, n_f, n_out)
+    [(m/s^2)^2/Hz], zero-padded). Returns (n_c, 6, n_out) in the order of
+    :data:`coach_model.comfort.ride.MEASURES`.
+    """
+    n_c, n_out, n_f = psd_per_hz.shape
+    sizes = [f.size for f in grids]
+    flat = np.concatenate(grids)
+    wb2_all = _weighting_squared("Wb", flat)
+    wk2_all = _weighting_squared("Wk", flat)
+    weights = np.zeros((n_c, 5, n_f))
+    start = 0
+    for c, f in enumerate(grids):
+        k = sizes[c]
+        w = simpson_weights(f)
+        wb2 = wb2_all[start:start + k]
+        weights[c, 0, :k] = w
+        weights[c, 1, :k] = w * wb2
+        weights[c, 2, :k] = w * wk2_all[start:start + k]
+        weights[c, 3, :k] = w * sperling_weighting(f) ** 2
+        weights[c, 4, :k] = weights[c, 1, :k] * wb2
+        start += k
+    psd_t = np.swapaxes(psd_per_hz, 1, 2)
+    sums = weights[:, :4] @ psd_t  # (n_c, 4, n_out)
+    square = (weights[:, 4, None, :] @ (psd_t * psd_t))[:, 0]  # (n_c, n_out)
+    mean_square_b = sums[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nu = np.where(square > 0.0, 2.0 * WINDOW_S * mean_square_b**2 / square, np.inf)
+    nu = np.maximum(nu, 1.0)
+    a_wb = np.sqrt(np.maximum(mean_square_b, 0.0))
+    out = np.empty((n_c, 6, n_out))
+    out[:, 0] = np.sqrt(np.maximum(sums[:, 0], 0.0))
+    out[:, 1] = a_wb
+    out[:, 2] = np.sqrt(np.maximum(sums[:, 2], 0.0))
+    out[:, 3] = 6.0 * a_wb * np.asarray(gaussian_p95_factor(nu))
+    out[:, 4] = 6.0 * a_wb
+    out[:, 5] = SPECTRAL_FACTOR * np.maximum(sums[:, 3], 0.0) ** 0.15
+    return out
+
+
+def rms_values(grids, psd):
+    """r.m.s. of the outputs as :func:`coach_model.random_response` integrates them.
+
+    Simpson's rule of ``psd / rho`` over ``xi`` (the grid's own variable), per case. ``grids``
+    one ``(omega, xi, rho)`` per case; ``psd`` (n_c, n_out, n_f) per rad/s. Returns
+    (n_c, n_out) [unit].
+    """
+    n_c, _, n_f = psd.shape
+    weights = np.zeros((n_c, n_f, 1))
+    for c, (omega, xi, rho) in enumerate(grids):
+        weights[c, :omega.size, 0] = simpson_weights(xi) / rho
+    return np.sqrt((psd @ weights)[:, :, 0])

@@ -1,0 +1,913 @@
+"""Parameter sweeps: natural modes, ride comfort and suspension travel of many designs at once.
+
+:func:`sweep` varies any coach parameters (and the running speed) over a grid or a list of
+designs and returns an :class:`xarray.Dataset` with one dimension per swept parameter (or one
+``"design"`` dimension), the units of every coordinate and variable in its ``attrs``:
+
+=================================  ===================================  =========================
+variable                           dims                                 what
+=================================  ===================================  =========================
+``frequencies_hz``                 (swept..., ``mode``)                 every undamped natural
+                                                                        frequency, ascending [Hz]
+``damping_ratios``                 (swept..., ``mode``)                 damping ratio of the
+                                                                        damped mode paired to
+                                                                        each undamped one [-]
+``damped_natural_frequencies_hz``  (swept..., ``mode``)                 its ``|lambda| / 2 pi``
+                                                                        [Hz]
+``first_bending_hz``               (swept...)                           first vertical body
+                                                                        bending frequency [Hz]
+                                                                        (beam body only)
+``first_bending_found``,           (swept...)                           whether one was
+``first_bending_resolved``                                              identified; whether the
+                                                                        mesh resolves it
+``rms_acceleration``, ``a_wb``,    (swept..., ``place``)                comfort measures of
+``a_wk``, ``n_mv_z``,                                                   :func:`coach_model.
+``n_mv_z_mean``, ``sperling_wz``                                        comfort.ride_comfort`
+``deflection_3sigma``              (swept..., ``deflection``)           3 x r.m.s. of the
+                                                                        secondary and primary
+                                                                        deflections [m]
+=================================  ===================================  =========================
+
+``place`` is ``"floor over pivot 1"``, ``"floor at centre"``, ``"floor over pivot 2"`` and
+``"seat"`` (with a seat); ``deflection`` is ``secondary_deflection_1``, ``_2`` and
+``primary_deflection_1`` .. ``_4``. Modes do not depend on the speed: the mode variables have
+the swept parameter dimensions without ``speed``.
+
+Decisions
+---------
+- **Designs are validated at the boundary.** Every design is built as a
+  :class:`~coach_model.parameters.CoachParameters` and a model (:func:`coach_model.build_model`,
+  whose buckling check included) before anything is computed; the first invalid design stops
+  the sweep with the :class:`~coach_model.errors.ParameterError` of its parameter (its key and
+  value, and the design's swept coordinates appended to what is allowed). A sweep never
+  returns a partial result with holes.
+- **Damping pairing.** ``damping_ratios[..., i]`` belongs to the damped (complex) mode that
+  resembles undamped mode ``i`` most: largest mass-weighted modal assurance criterion, one to
+  one (an assignment), as :attr:`coach_model.modal.DampedModes.undamped_pairs` names the
+  damped modes; within a cluster of undamped frequencies closer than 1e-4 (relative: the two
+  bogies pitching, nearly equal axle hops), whose shapes are arbitrary combinations, the
+  cluster's damped modes are put in ascending natural frequency. Sorting both sets by
+  frequency would mis-pair modes whose order damping changes, and an overdamped mode (two
+  real eigenvalues) would shift every pair above it.
+- **First bending.** Identified per design as :mod:`coach_model.modal.classify` does (no
+  tracking along the sweep, so that a list of unrelated designs works and the result equals the
+  public API's): the lowest mode whose kinetic energy lies mostly in the body, whose body
+  motion is mostly flexible (M-orthogonal split off rigid bounce and pitch) and whose flexible
+  part has two nodes. For the lumped (rigid) body there is no bending mode: the variables
+  ``first_bending_*`` are left out and the dataset attribute ``first_bending`` says why (no
+  all-NaN variable). For a beam design where no mode qualifies, ``first_bending_hz`` is NaN,
+  ``first_bending_found`` is False, the dataset attribute ``first_bending_missing`` counts them
+  and a ``RuntimeWarning`` is issued.
+- **Quadrature grids.** Each (design, speed) case is integrated on exactly the automatic grid
+  :func:`coach_model.random_response` would use for it (every modal peak of that design
+  resolved); the grids differ in length and are zero-weighted at the end to stack. The results
+  therefore equal the public API's to rounding (tested to 1e-9), not just to the grid's
+  accuracy (about 1e-7).
+- **One topology per sweep.** The designs must share the degrees of freedom: ``body``,
+  ``n_elements``, ``seat`` are sweep options, and the contact cannot switch between elastic and
+  rigid within a sweep.
+
+Vectorisation
+-------------
+The matrices of each design come from the public :func:`coach_model.build_model` (about 0.05 ms
+each, the same matrices as the public API by construction) and are stacked; the undamped modes
+are one batched Cholesky factorisation and one batched ``eigh`` of ``L^-1 K L^-T``, the damped
+ones one batched ``eig`` of the mass-normalised state matrices, the random response a pole-pair
+expansion evaluated as array products for a chunk of cases at once, and the comfort measures
+products of per-case Simpson and weighting vectors with the PSDs
+(:mod:`coach_model.studies._batched`). BLAS is limited to one thread inside (the matrices are
+small). ``benchmarks/bench_sweep.py`` measures it against the loop over the public API.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+import sys
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._threads import small_blas
+from ..comfort.ride import MEASURES
+from ..errors import ParameterError
+from ..modal.classify import resolution_cutoff, resolved_bending_order
+from ..model.assembly import CoachModel, build_model
+from ..parameters import PARAMETER_INFO, CoachParameters
+from ..response.outputs import output_set
+from ..response.random import DEFAULT_FREQUENCY_RANGE_HZ
+from ..track.spectra import TrackSpectrum, WhiteNoiseSpectrum, track_spectrum
+from ..validation import check_bool, check_int, check_speed
+from . import _batched
+
+__all__ = [
+    "COMFORT_VARIABLES",
+    "DEFLECTIONS",
+    "PLACES",
+    "QUANTITIES",
+    "parse_vary",
+    "study_summary",
+    "sweep",
+    "write_study",
+]
+
+#: What :func:`sweep` can compute (``quantities=``).
+QUANTITIES = ("modes", "comfort", "deflections")
+
+#: The comfort places, in order (the seat only with a seat).
+PLACES = ("floor over pivot 1", "floor at centre", "floor over pivot 2", "seat")
+
+#: The deflections reported as 3 x r.m.s. (``deflection`` coordinate).
+DEFLECTIONS = ("secondary_deflection_1", "secondary_deflection_2", "primary_deflection_1",
+               "primary_deflection_2", "primary_deflection_3", "primary_deflection_4")
+
+#: Dataset variable of each comfort measure (:data:`coach_model.comfort.ride.MEASURES`), with
+#: its unit and meaning.
+COMFORT_VARIABLES: dict[str, tuple[str, str, str]] = {
+    "rms": ("rms_acceleration", "m/s^2", "unweighted r.m.s. acceleration"),
+    "a_wb": ("a_wb", "m/s^2", "ISO 2631-4 / ISO 8041 Wb-weighted r.m.s. acceleration"),
+    "a_wk": ("a_wk", "m/s^2", "ISO 2631-1 Wk-weighted r.m.s. acceleration"),
+    "n_mv_z": ("n_mv_z", "-", "EN 12299 N_MV,z = 6 a_ZP95, stationary Gaussian estimate"),
+    "n_mv_z_mean": ("n_mv_z_mean", "-", "EN 12299 N_MV,z ~ 6 a_wb (mean estimate)"),
+    "sperling_wz": ("sperling_wz", "-", "Sperling ride index Wz (spectral formula)"),
+}
+
+_SPEED_UNIT = "m/s"
+#: Designs per chunk of the modal part, and (design, speed) cases per chunk of the response.
+_DESIGN_CHUNK = 50
+_CASE_CHUNK = 16
+#: Most worker threads over the chunks of designs (numpy's LAPACK, BLAS and ufunc loops release
+#: the GIL; BLAS itself runs single-threaded inside the sweep).
+_MAX_WORKERS = 4
+
+
+def _workers() -> int:
+    """Worker threads for the chunks: the CPUs this process may use, at most _MAX_WORKERS."""
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    return max(1, min(cpus, _MAX_WORKERS))
+
+
+# --- inputs ------------------------------------------------------------------------------------
+
+def _values(key: str, values: object) -> list[Any]:
+    """A parameter's list of values: a non-empty 1-D sequence (a scalar is one value)."""
+    allowed = f"a non-empty list of values of {key}"
+    if isinstance(values, str | bytes | Mapping):
+        raise ParameterError(key, values, allowed)
+    if np.ndim(values) == 0:
+        values = [values]
+    try:
+        out = list(np.asarray(values, dtype=object).ravel()) if np.ndim(values) > 1 \
+            else list(values)  # type: ignore[arg-type]
+    except TypeError:
+        raise ParameterError(key, values, allowed) from None
+    if np.ndim(values) > 1:
+        raise ParameterError(key, values, f"{allowed} (one-dimensional)")
+    if not out:
+        raise ParameterError(key, values, allowed)
+    return [v.item() if isinstance(v, np.generic) else v for v in out]
+
+
+def _check_variations(variations: object) -> dict[str, list[Any]]:
+    if not isinstance(variations, Mapping) or not variations:
+        raise ParameterError("variations", variations,
+                             "a non-empty dict {parameter name or 'speed': list of values}")
+    out: dict[str, list[Any]] = {}
+    for key, values in variations.items():
+        if key != "speed" and key not in PARAMETER_INFO:
+            raise ParameterError(key, values, "a coach parameter to vary (unknown key); the "
+                                 f"known keys are: {', '.join(PARAMETER_INFO)}, or 'speed'")
+        out[str(key)] = _values(str(key), values)
+    return out
+
+
+def _check_quantities(quantities: object) -> tuple[str, ...]:
+    if quantities is None:
+        return QUANTITIES
+    if isinstance(quantities, str):
+        quantities = [quantities]
+    try:
+        chosen = list(quantities)  # type: ignore[call-overload]
+    except TypeError:
+        raise ParameterError("quantities", quantities,
+                             f"None or a list of {', '.join(QUANTITIES)}") from None
+    if not chosen or any(q not in QUANTITIES for q in chosen):
+        bad = next((q for q in chosen if q not in QUANTITIES), chosen)
+        raise ParameterError("quantities", bad, f"None or a non-empty list of "
+                             f"{', '.join(QUANTITIES)}")
+    return tuple(q for q in QUANTITIES if q in chosen)
+
+
+def _check_track(track: object) -> TrackSpectrum:
+    spectrum = track_spectrum(track) if isinstance(track, str) else track
+    if not isinstance(spectrum, TrackSpectrum) or isinstance(spectrum, WhiteNoiseSpectrum):
+        raise ParameterError("track", track, "a coloured track spectrum or its name (FRA1 .. "
+                             "FRA6, german_low, german_high, or a TabulatedSpectrum); white "
+                             "noise is not swept")
+    return spectrum
+
+
+def _band(spectrum: TrackSpectrum, speed: float) -> tuple[float, float]:
+    """The random response's band [Hz] at a speed (as ``coach_model.random_response``)."""
+    f_low, f_high = DEFAULT_FREQUENCY_RANGE_HZ
+    lam_min, lam_max = spectrum.wavelength_range
+    if lam_max < math.inf:
+        f_low = max(f_low, speed / lam_max * (1.0 + 1e-9))
+    if lam_min > 0.0:
+        f_high = min(f_high, speed / lam_min * (1.0 - 1e-9))
+    if not f_low < f_high:
+        raise ParameterError("speed", speed, f"a speed at which the track spectrum's wavelength "
+                             f"range {lam_min:g} to {lam_max:g} m overlaps the band "
+                             f"{DEFAULT_FREQUENCY_RANGE_HZ[0]:g} to "
+                             f"{DEFAULT_FREQUENCY_RANGE_HZ[1]:g} Hz")
+    return f_low, f_high
+
+
+def _output_name(x: float | None) -> str:
+    """The output name of the floor at x, as coach_model.comfort.ride_comfort spells it."""
+    if x is None:
+        return "seat_acceleration"
+    short = f"{x:g}"
+    return f"body_acceleration@{short if float(short) == x else repr(x)}"
+
+
+def _describe(coords: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k} = {v!r}" for k, v in coords.items())
+
+
+def _unit(key: str) -> str:
+    return _SPEED_UNIT if key == "speed" else str(PARAMETER_INFO[key]["unit"])
+
+
+def _meaning(key: str) -> str:
+    return "running speed" if key == "speed" else str(PARAMETER_INFO[key]["meaning"])
+
+
+# --- the sweep ---------------------------------------------------------------------------------
+
+class _Plan:
+    """The designs and (design, speed) cases of a sweep, and the dataset's dimensions."""
+
+    def __init__(self, variations: dict[str, list[Any]], speeds: list[float] | None,
+                 scalar_speed: float | None, grid: bool) -> None:
+        self.keys = list(variations)
+        self.param_keys = [k for k in self.keys if k != "speed"]
+        self.grid = grid
+        if grid:
+            self.dims = list(self.keys)
+            self.shape = [len(variations[k]) for k in self.keys]
+            self.mode_dims = list(self.param_keys)
+            param_values = [variations[k] for k in self.param_keys]
+            self.designs = [dict(zip(self.param_keys, combo, strict=True))
+                            for combo in itertools.product(*param_values)]
+            index = np.indices(self.shape).reshape(len(self.shape), -1)
+            pdims = [self.keys.index(k) for k in self.param_keys]
+            pshape = [self.shape[i] for i in pdims]
+            self.case_design = (np.ravel_multi_index(index[pdims], pshape) if pdims
+                                else np.zeros(index.shape[1], dtype=np.intp))
+            if "speed" in self.keys:
+                self.case_speed = [float(variations["speed"][i])
+                                   for i in index[self.keys.index("speed")]]
+            else:
+                self.case_speed = [scalar_speed] * index.shape[1]
+        else:
+            lengths = {k: len(v) for k, v in variations.items()}
+            first = self.keys[0]
+            for key, size in lengths.items():
+                if size != lengths[first]:
+                    raise ParameterError(key, variations[key],
+                                         f"a list as long as that of {first} ({lengths[first]} "
+                                         f"values) with grid=False (designs are zipped)")
+            n = lengths[first]
+            self.dims = ["design"]
+            self.shape = [n]
+            self.mode_dims = ["design"]
+            self.designs = [{k: variations[k][i] for k in self.param_keys} for i in range(n)]
+            self.case_design = np.arange(n)
+            self.case_speed = ([float(s) for s in variations["speed"]] if "speed" in variations
+                               else [scalar_speed] * n)
+        if speeds is not None:  # an outer "speed" dimension, last
+            self.dims.append("speed")
+            self.shape.append(len(speeds))
+            self.case_design = np.repeat(self.case_design, len(speeds))
+            self.case_speed = list(speeds) * (len(self.case_design) // len(speeds))
+        self.variations = variations
+        self.speeds = speeds
+
+    def coords_of_design(self, d: int) -> dict[str, Any]:
+        if self.grid:
+            return dict(self.designs[d])
+        return {"design": d, **self.designs[d]}
+
+
+def _check_speeds(speeds: object, variations: Mapping[str, list[Any]]
+                  ) -> tuple[list[float] | None, float | None]:
+    if "speed" in variations:
+        if speeds is not None:
+            raise ParameterError("speeds", speeds, "None when 'speed' is one of the variations "
+                                 "(give the speeds once)")
+        for v in variations["speed"]:
+            check_speed(v)
+        return None, None
+    if speeds is None:
+        return None, None
+    if np.ndim(speeds) == 0:
+        return None, check_speed(speeds, name="speeds")
+    values = _values("speeds", speeds)
+    checked = [check_speed(v, name="speeds") for v in values]
+    if len(set(checked)) != len(checked):
+        raise ParameterError("speeds", speeds, "distinct running speeds [m/s]")
+    return checked, None
+
+
+def _build(params: CoachParameters, plan: _Plan, body: str, n_elements: int, seat: bool
+           ) -> tuple[list[CoachParameters], list[CoachModel]]:
+    """Every design validated and assembled, the first bad one refused by name."""
+    designs: list[CoachParameters] = []
+    models: list[CoachModel] = []
+    for d, changes in enumerate(plan.designs):
+        where = _describe(plan.coords_of_design(d))
+        try:
+            p = params.replace(**changes) if changes else params
+            model = build_model(p, body=body, n_elements=n_elements, seat=seat)  # type: ignore
+        except ParameterError as exc:
+            raise ParameterError(exc.key, exc.value,
+                                 f"{exc.allowed} (in the sweep's design {where})") from None
+        if designs and p.rigid_contact != designs[0].rigid_contact:
+            raise ParameterError("contact_stiffness", p.contact_stiffness,
+                                 "the same kind of contact (elastic or rigid) in every design "
+                                 f"of a sweep: the designs must share their DOFs (design "
+                                 f"{where})")
+        designs.append(p)
+        models.append(model)
+    return designs, models
+
+
+def _progress(progress: object, total: int):
+    show = (sys.stderr.isatty() if progress is None else check_bool("progress", progress))
+    if not show:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc="sweep", unit="designs", file=sys.stderr)
+
+
+def _geometry_key(p: CoachParameters) -> tuple[Any, ...]:
+    return (p.body_length, p.bogie_spacing, p.wheelbase, p.seat_position, p.rigid_contact)
+
+
+def sweep(params: CoachParameters, variations: Mapping[str, Sequence[Any]], *,
+          speeds: float | Sequence[float] | None = None,
+          track: str | TrackSpectrum = "german_low",
+          quantities: str | Iterable[str] | None = None, grid: bool = True,
+          body: str = "beam", n_elements: int = 7, seat: bool = True,
+          progress: bool | None = None) -> Any:
+    """Modes, ride comfort and suspension deflections of many designs, vectorised.
+
+    See the module docstring for the variables, the decisions and the method.
+
+    Parameters
+    ----------
+    params : CoachParameters
+        The base design; each design changes the swept parameters only.
+    variations : dict of str to sequence
+        ``{key: values}``: any :class:`~coach_model.parameters.CoachParameters` key [its unit,
+        :data:`~coach_model.parameters.PARAMETER_INFO`] or ``"speed"`` [m/s], each with a
+        non-empty list of values. The order of the keys is the order of the dimensions.
+    speeds : float or sequence of float, optional
+        Running speed(s) [m/s] (1 to 150 m/s) for the comfort and the deflections: one speed (a
+        scalar coordinate ``speed``) or several (an outer dimension ``speed``, last, also in list
+        mode). Not together with a ``"speed"`` variation. Needed unless
+        ``quantities=("modes",)``.
+    track : str or TrackSpectrum, optional
+        The track spectrum or its name (default ``"german_low"``); coloured spectra only.
+    quantities : str or sequence of str, optional
+        Any of ``"modes"``, ``"comfort"``, ``"deflections"``; default None: all three.
+    grid : bool, optional
+        True (default): the outer product of the values, one dimension per key. False: the
+        lists (all of one length) are zipped into designs, dimension ``"design"``, the swept
+        values as coordinates along it.
+    body : {"beam", "lumped"}, optional
+        The car body model, as :func:`coach_model.build_model`. Default ``"beam"``.
+    n_elements : int, optional
+        Beam elements [-], default 7 (25 DOF with the seat).
+    seat : bool, optional
+        Include the seat + passenger (and the ``"seat"`` comfort place). Default True.
+    progress : bool or None, optional
+        Show a tqdm progress bar over the chunks of designs; None (default): when standard
+        error is a terminal.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables and dimensions as in the module docstring; ``attrs["units"]`` of every
+        coordinate and variable; dataset attributes: the track, the model options, the base
+        parameters (JSON), the frequency band, the pairing and identification rules.
+
+    Raises
+    ------
+    ParameterError
+        An unknown parameter to vary (named by its key), an empty list of values, a value the
+        parameter refuses (named by its key, the design's coordinates appended: every design is
+        validated before anything is computed), lists of unequal lengths with ``grid=False``, a
+        speed out of range (``speed`` / ``speeds``), a missing speed (``speeds``), an unknown
+        ``track`` or ``quantities``, bad model options, or a design with an undamped mode
+        (``model``).
+
+    Examples
+    --------
+    >>> from coach_model import presets
+    >>> from coach_model.studies import sweep
+    >>> ds = sweep(presets.modern_coach(), {"secondary_stiffness": [6e5, 8.6e5, 1.2e6]},
+    ...            speeds=44.4, progress=False)
+    >>> ds["n_mv_z"].sel(place="floor at centre").dims
+    ('secondary_stiffness',)
+    """
+    if not isinstance(params, CoachParameters):
+        raise ParameterError("params", type(params).__name__, "a CoachParameters object")
+    grid = check_bool("grid", grid)
+    seat = check_bool("seat", seat)
+    if body not in ("beam", "lumped"):
+        raise ParameterError("body", body, "'beam' or 'lumped'")
+    n_el = check_int("n_elements", n_elements, minimum=1, maximum=500)
+    chosen = _check_quantities(quantities)
+    spectrum = _check_track(track)
+    variations_ = _check_variations(variations)
+    speed_list, scalar_speed = _check_speeds(speeds, variations_)
+    response = [q for q in chosen if q != "modes"]
+    if response and speed_list is None and scalar_speed is None and "speed" not in variations_:
+        raise ParameterError("speeds", None, "a running speed [m/s] (or a list) for the "
+                             f"{' and '.join(response)}, or a 'speed' variation; or "
+                             "quantities=['modes']")
+    plan = _Plan(variations_, speed_list, scalar_speed, grid)
+    if not response:  # modes only: the speed plays no part
+        plan.case_speed = [None] * len(plan.case_design)
+    for v in set(plan.case_speed) - {None}:
+        _band(spectrum, v)  # refuse a speed whose band is empty, before computing
+    designs, models = _build(params, plan, body, n_el, seat)
+    results = _compute(models, plan, spectrum, chosen, body, n_el, progress)
+    return _dataset(params, designs, plan, results, spectrum, chosen, body, n_el, seat)
+
+
+@small_blas
+def _compute(models: list[CoachModel], plan: _Plan, spectrum: TrackSpectrum,
+             chosen: tuple[str, ...], body: str, n_elements: int, progress: object
+             ) -> dict[str, NDArray]:
+    n_designs = len(models)
+    first = models[0]
+    n = first.n_dof
+    groups = {"body": first.body_dofs, "bogies": first.bogie_dofs.ravel(),
+              "axles": first.axle_dofs,
+              "seat": np.array([] if first.seat_dof is None else [first.seat_dof], dtype=np.intp)}
+    places = [p for p in PLACES if p != "seat" or first.seat_dof is not None]
+    want_comfort = "comfort" in chosen
+    want_deflections = "deflections" in chosen
+    n_cases = len(plan.case_design)
+    out: dict[str, NDArray] = {}
+    if "modes" in chosen:
+        out["frequencies_hz"] = np.empty((n_designs, n))
+        out["damping_ratios"] = np.empty((n_designs, n))
+        out["damped_natural_frequencies_hz"] = np.empty((n_designs, n))
+        if body == "beam":
+            out["first_bending_hz"] = np.full(n_designs, np.nan)
+            out["first_bending_found"] = np.zeros(n_designs, dtype=bool)
+            out["first_bending_resolved"] = np.zeros(n_designs, dtype=bool)
+    if want_comfort:
+        out["comfort"] = np.empty((n_cases, len(MEASURES), len(places)))
+    if want_deflections:
+        out["deflections"] = np.empty((n_cases, len(DEFLECTIONS)))
+    cases_of = {d: [] for d in range(n_designs)}
+    for c, d in enumerate(plan.case_design.tolist()):
+        cases_of[d].append(c)
+    chunks = [list(range(start, min(start + _DESIGN_CHUNK, n_designs)))
+              for start in range(0, n_designs, _DESIGN_CHUNK)]
+    workers = min(_workers(), len(chunks))
+    bar = _progress(progress, n_designs)
+
+    def run(chunk: list[int]) -> int:
+        _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum,
+                     places, cases_of)
+        return len(chunk)
+
+    try:
+        if workers <= 1:
+            for chunk in chunks:
+                done = run(chunk)
+                if bar is not None:
+                    bar.update(done)
+        else:
+            from concurrent.futures import ThreadPoolExecutor, as_completed
+
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                futures = [pool.submit(run, chunk) for chunk in chunks]
+                try:
+                    for future in as_completed(futures):
+                        done = future.result()
+                        if bar is not None:
+                            bar.update(done)
+                except BaseException:
+                    for future in futures:
+                        future.cancel()
+                    raise
+    finally:
+        if bar is not None:
+            bar.close()
+    out["places"] = np.array(places)
+    return out
+
+
+def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum, places,
+                 cases_of) -> None:
+    """Everything for one chunk of designs, written into ``out`` at their rows."""
+    M = np.array([models[d].M for d in chunk])
+    K = np.array([models[d].K for d in chunk])
+    C = np.array([models[d].C for d in chunk])
+    try:
+        omega, phi, Li, Kt, Y = _batched.undamped(M, K)
+    except np.linalg.LinAlgError as exc:
+        raise ParameterError("model", str(exc), "designs whose stiffness is positive "
+                             "definite") from None
+    Ct = Li @ C @ np.swapaxes(Li, 1, 2)
+    Ct = 0.5 * (Ct + np.swapaxes(Ct, 1, 2))
+    lam, V = _batched.state_eig(Kt, Ct)
+    if np.any(lam.real >= 0.0):
+        d, k = np.unravel_index(int(np.argmax(lam.real)), lam.shape)
+        pole = lam[d, k]
+        raise ParameterError("model", f"design {_describe(plan.coords_of_design(chunk[d]))}: a "
+                             f"mode at {abs(pole) / _batched.TWO_PI:.4g} Hz with damping ratio "
+                             f"{-pole.real / max(abs(pole), 1e-300):.3g}",
+                             "designs whose every mode is damped")
+    rows = np.asarray(chunk)
+    if "modes" in chosen:
+        natural, zeta = _batched.damped_pairing(lam, V, Y, omega)
+        out["frequencies_hz"][rows] = omega / _batched.TWO_PI
+        out["damping_ratios"][rows] = zeta
+        out["damped_natural_frequencies_hz"][rows] = natural / _batched.TWO_PI
+        if body == "beam":
+            lengths = np.array([models[d].params.body_length for d in chunk])
+            index = _batched.first_bending(phi, M, lengths, n_elements, groups)
+            found = index >= 0
+            w1 = np.where(found, omega[np.arange(len(chunk)), np.maximum(index, 0)], np.nan)
+            cutoff = np.array([resolution_cutoff(models[d]) for d in chunk])
+            resolved = found & (w1 <= cutoff) & (resolved_bending_order(n_elements) >= 1)
+            out["first_bending_hz"][rows] = w1 / _batched.TWO_PI
+            out["first_bending_found"][rows] = found
+            out["first_bending_resolved"][rows] = resolved
+    if "comfort" not in chosen and "deflections" not in chosen:
+        return
+    # outputs: comfort accelerations, then the deflections; weights per geometry
+    want_comfort = "comfort" in chosen
+    want_deflections = "deflections" in chosen
+    sets: dict[tuple[Any, ...], Any] = {}
+    dof_weights = []
+    track_weights = []
+    derivatives = None
+    for d in chunk:
+        model = models[d]
+        key = _geometry_key(model.params)
+        if key not in sets:
+            p = model.params
+            xs: list[float | None] = []
+            if want_comfort:
+                xs = [p.bogie_positions[0], 0.5 * p.body_length, p.bogie_positions[1]]
+                if model.seat_dof is not None:
+                    xs.append(None)
+            wanted = [_output_name(x) for x in xs] + (list(DEFLECTIONS) if want_deflections
+                                                       else [])
+            sets[key] = output_set(model, wanted)
+        s = sets[key]
+        dof_weights.append(s.dof_weights)
+        track_weights.append(s.track_weights)
+        derivatives = np.asarray(s.derivatives)
+    dof_weights = np.array(dof_weights)
+    track_weights = np.array(track_weights, dtype=float)
+    Ku = np.array([models[d].track_displacement_input for d in chunk])
+    Cu = np.array([models[d].track_velocity_input for d in chunk])
+    S, P, coefficients, constant = _batched.pair_expansion(lam, V, Li, dof_weights, Ku, Cu)
+    constant += track_weights
+    n_comfort = len(places) if want_comfort else 0
+    local = {d: i for i, d in enumerate(chunk)}
+    cases = [(c, d) for d in chunk for c in cases_of[d]]
+    for start in range(0, len(cases), _CASE_CHUNK):
+        block = cases[start:start + _CASE_CHUNK]
+        grids = []
+        spectra = []
+        for c, d in block:
+            i = local[d]
+            v = float(plan.case_speed[c])
+            low, high = _band(spectrum, v)
+            axles = np.asarray(models[d].axle_positions)
+            delays = (axles - axles[0]) / v
+            grid = _batched.quadrature_grid(lam[i], _batched.TWO_PI * low,
+                                            _batched.TWO_PI * high, float(delays.max()),
+                                            with_density=want_deflections)
+            gain = _batched.output_spectra(grid[0], S[i], P[i], coefficients[i], constant[i],
+                                           derivatives, delays)
+            s_input = np.asarray(spectrum.temporal_psd(grid[0], speed=v), dtype=float)
+            gain *= s_input  # PSD per rad/s, (n_out, n_f)
+            grids.append(grid)
+            spectra.append(gain)
+        size = max(g.shape[1] for g in spectra)
+        psd = np.zeros((len(block), spectra[0].shape[0], size))
+        for k, g in enumerate(spectra):
+            psd[k, :, :g.shape[1]] = g
+        targets = [c for c, _ in block]
+        if want_comfort:
+            f = [g[0] / _batched.TWO_PI for g in grids]
+            values = _batched.comfort_indices(f, _batched.TWO_PI * psd[:, :n_comfort])
+            out["comfort"][targets] = values
+        if want_deflections:
+            out["deflections"][targets] = 3.0 * _batched.rms_values(grids, psd[:, n_comfort:])
+
+
+# --- the dataset -------------------------------------------------------------------------------
+
+def _dataset(params: CoachParameters, designs: list[CoachParameters], plan: _Plan,
+             results: dict[str, NDArray], spectrum: TrackSpectrum, chosen: tuple[str, ...],
+             body: str, n_elements: int, seat: bool) -> Any:
+    import xarray as xr
+
+    coords: dict[str, Any] = {}
+    if plan.grid:
+        for key in plan.keys:
+            values = np.asarray(plan.variations[key], dtype=float)
+            coords[key] = (key, values, {"units": _unit(key), "long_name": _meaning(key)})
+    else:
+        n = plan.shape[0]
+        coords["design"] = ("design", np.arange(n), {"units": "-",
+                                                     "long_name": "design number"})
+        for key in plan.keys:
+            values = np.asarray(plan.variations[key], dtype=float)
+            coords[key] = ("design", values, {"units": _unit(key), "long_name": _meaning(key)})
+    if plan.speeds is not None:
+        coords["speed"] = ("speed", np.asarray(plan.speeds, dtype=float),
+                           {"units": _SPEED_UNIT, "long_name": "running speed"})
+    elif plan.case_speed and plan.case_speed[0] is not None and "speed" not in plan.keys:
+        coords["speed"] = ((), float(plan.case_speed[0]),
+                           {"units": _SPEED_UNIT, "long_name": "running speed"})
+    mode_shape = [len(plan.variations[k]) for k in plan.mode_dims] if plan.grid \
+        else [plan.shape[0]]
+    data: dict[str, Any] = {}
+    attrs: dict[str, Any] = {
+        "title": "coach_model parameter sweep",
+        "body": body, "n_elements": n_elements if body == "beam" else 0,
+        "seat": int(seat), "grid": int(plan.grid),
+        "swept": " ".join(plan.keys),
+        "track": str(getattr(spectrum, "name", type(spectrum).__name__)),
+        "frequency_range_hz": list(DEFAULT_FREQUENCY_RANGE_HZ),
+        "base_parameters": _json(params),
+    }
+    if "modes" in chosen:
+        n = results["frequencies_hz"].shape[1]
+        coords["mode"] = ("mode", np.arange(1, n + 1), {"units": "-",
+                                                       "long_name": "mode number, ascending "
+                                                                    "undamped frequency"})
+        dims = [*plan.mode_dims, "mode"]
+        shape = [*mode_shape, n]
+        data["frequencies_hz"] = (dims, results["frequencies_hz"].reshape(shape), {
+            "units": "Hz", "long_name": "undamped natural frequency"})
+        data["damping_ratios"] = (dims, results["damping_ratios"].reshape(shape), {
+            "units": "-", "long_name": "damping ratio -Re(lambda)/|lambda| of the damped mode "
+            "paired to the undamped mode (largest mass-weighted MAC, one to one)"})
+        data["damped_natural_frequencies_hz"] = (
+            dims, results["damped_natural_frequencies_hz"].reshape(shape),
+            {"units": "Hz", "long_name": "natural frequency |lambda|/(2 pi) of that damped "
+             "mode"})
+        if body == "beam":
+            found = results["first_bending_found"]
+            data["first_bending_hz"] = (plan.mode_dims, results["first_bending_hz"].reshape(
+                mode_shape), {"units": "Hz", "long_name": "first vertical body bending natural "
+                              "frequency (NaN where first_bending_found is False)"})
+            data["first_bending_found"] = (plan.mode_dims, found.reshape(mode_shape), {
+                "units": "-", "long_name": "a mode is identified as the first body bending"})
+            data["first_bending_resolved"] = (
+                plan.mode_dims, results["first_bending_resolved"].reshape(mode_shape),
+                {"units": "-", "long_name": "the beam mesh resolves the first bending mode"})
+            attrs["first_bending"] = ("lowest mode with most kinetic energy in the body, mostly "
+                                      "flexible body motion and two nodes of its flexible part "
+                                      "(coach_model.modal.classify)")
+            missing = int(np.count_nonzero(~found))
+            attrs["first_bending_missing"] = missing
+            if missing:
+                warnings.warn(f"sweep: no first body bending mode identified in {missing} of "
+                              f"{found.size} designs (first_bending_hz is NaN there, "
+                              "first_bending_found False)", RuntimeWarning, stacklevel=3)
+        else:
+            attrs["first_bending"] = ("not defined: the lumped (rigid) body has no bending "
+                                      "mode; first_bending_* left out")
+    places = [str(p) for p in results["places"]]
+    if "comfort" in chosen:
+        coords["place"] = ("place", np.array(places), {"units": "-", "long_name": "where"})
+        values = results["comfort"]  # (n_cases, measure, place)
+        for k, measure in enumerate(MEASURES):
+            name, unit, meaning = COMFORT_VARIABLES[measure]
+            data[name] = ([*plan.dims, "place"],
+                          values[:, k, :].reshape([*plan.shape, len(places)]),
+                          {"units": unit, "long_name": meaning})
+    if "deflections" in chosen:
+        coords["deflection"] = ("deflection", np.array(DEFLECTIONS),
+                                {"units": "-", "long_name": "suspension deflection"})
+        data["deflection_3sigma"] = (
+            [*plan.dims, "deflection"],
+            results["deflections"].reshape([*plan.shape, len(DEFLECTIONS)]),
+            {"units": "m", "long_name": "3 x r.m.s. deflection (extension positive)"})
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _json(params: CoachParameters) -> str:
+    import json
+
+    return json.dumps(params.to_dict())
+
+
+# --- files and summaries -----------------------------------------------------------------------
+
+def write_study(dataset: Any, path: str | os.PathLike[str]) -> Any:
+    """Write a sweep's dataset to netCDF (``.nc``) or CSV (``.csv``), by the file's suffix.
+
+    netCDF: ``dataset.to_netcdf(path)`` through scipy (netCDF3, 64-bit offsets; no netCDF4
+    library needed), reopened by ``xarray.open_dataset`` with the same values, units and
+    attributes. CSV: one row per design (and speed), the swept coordinates first, then one
+    column per value: ``name`` for a variable without a further dimension, else
+    ``name[label]`` (e.g. ``n_mv_z[floor at centre]``, ``frequencies_hz[3]``); the units are
+    not in the file (they are those of :func:`sweep`'s variables: Hz, m/s^2, m, or none).
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`sweep`.
+    path : str or path-like
+        The file to write; replaced if it exists.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ParameterError
+        A suffix other than ``.nc`` or ``.csv`` (key ``path``). ``OSError`` when the file
+        cannot be written.
+    """
+    import pathlib
+
+    target = pathlib.Path(os.fspath(path))
+    suffix = target.suffix.lower()
+    if suffix == ".nc":
+        dataset.to_netcdf(target, engine="scipy", format="NETCDF3_64BIT")
+    elif suffix == ".csv":
+        _wide_table(dataset).to_csv(target)
+    else:
+        raise ParameterError("path", os.fspath(path),
+                             "a file name ending in .nc (netCDF) or .csv (table)")
+    return target
+
+
+def _wide_table(dataset: Any) -> Any:
+    """One row per design (and speed), one column per variable and label."""
+    import pandas as pd
+
+    extra = {"mode", "place", "deflection"}
+    swept = [str(d) for d in dataset.dims if d not in extra]
+    sizes = {d: int(dataset.sizes[d]) for d in swept}
+    index = pd.MultiIndex.from_product([dataset[d].values for d in swept], names=swept)
+
+    def column(var: Any) -> NDArray:  # over some of the swept dims
+        var = getattr(var, "variable", var)
+        return var.set_dims(sizes).transpose(*swept).values.ravel()
+
+    columns: dict[str, Any] = {}
+    for name, coord in dataset.coords.items():
+        if name not in swept and coord.ndim == 1 and coord.dims[0] in swept:
+            columns[str(name)] = column(coord.variable)
+    for name, var in dataset.data_vars.items():
+        inner = [d for d in var.dims if d in extra]
+        if not inner:
+            columns[str(name)] = column(var)
+            continue
+        (dim,) = inner
+        for label in dataset[dim].values:
+            columns[f"{name}[{label}]"] = column(var.sel({dim: label}).variable)
+    return pd.DataFrame(columns, index=index)
+
+
+_BEST_IS_HIGH = {"first_bending_hz"}
+
+
+def study_summary(dataset: Any, index: str = "n_mv_z", place: str = "floor at centre") -> str:
+    """The best and the worst design of a sweep for one measure, as one line of text.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        From :func:`sweep`.
+    index : str, optional
+        A comfort variable (``"n_mv_z"``, ``"a_wb"``, ``"a_wk"``, ``"sperling_wz"``,
+        ``"n_mv_z_mean"``, ``"rms_acceleration"``; lower is better), ``"deflection_3sigma"``
+        (lower is better; ``place`` then names the deflection) or ``"first_bending_hz"``
+        (higher is better). Default ``"n_mv_z"``.
+    place : str, optional
+        The comfort place (or deflection) [-]; default ``"floor at centre"``. Ignored for
+        ``first_bending_hz``.
+
+    Returns
+    -------
+    str
+        E.g. ``"n_mv_z at floor at centre [-]: best 1.234 at secondary_stiffness = 6e+05 N/m;
+        worst 1.567 at secondary_stiffness = 1.2e+06 N/m (9 designs)"``.
+
+    Raises
+    ------
+    ParameterError
+        An ``index`` the dataset does not hold or that has no best (key ``index``), an unknown
+        ``place``, or no finite value at all.
+    """
+    allowed = [name for name, _u, _m in COMFORT_VARIABLES.values()] + ["deflection_3sigma",
+                                                                        "first_bending_hz"]
+    present = [name for name in allowed if name in dataset.data_vars]
+    if index not in present:
+        raise ParameterError("index", index, f"one of the dataset's {', '.join(present)}"
+                             if present else "a comfort, deflection or first-bending variable "
+                             "(this dataset holds none)")
+    var = dataset[index]
+    where = ""
+    for dim in ("place", "deflection"):
+        if dim in var.dims:
+            labels = [str(v) for v in dataset[dim].values]
+            if place not in labels:
+                raise ParameterError("place", place, f"one of {', '.join(labels)}")
+            var = var.sel({dim: place})
+            where = f" at {place}"
+    values = np.asarray(var.values, dtype=float)
+    if not np.any(np.isfinite(values)):
+        raise ParameterError("index", index, "a variable with at least one finite value")
+    flat = np.where(np.isfinite(values), values, np.nan).ravel()
+    high = index in _BEST_IS_HIGH
+    best = int(np.nanargmax(flat) if high else np.nanargmin(flat))
+    worst = int(np.nanargmin(flat) if high else np.nanargmax(flat))
+    unit = str(var.attrs.get("units", "-"))
+
+    def at(k: int) -> str:
+        position = np.unravel_index(k, values.shape) if values.ndim else ()
+        point = var[dict(zip(var.dims, position, strict=True))]
+        parts = []
+        for name, coord in point.coords.items():
+            if name in ("place", "deflection", "mode") or coord.ndim:
+                continue
+            if name == "design":
+                parts.append(f"design {int(coord.values)}")
+                continue
+            u = coord.attrs.get("units", "")
+            parts.append(f"{name} = {float(coord.values):.6g} {u}".rstrip())
+        return ", ".join(parts)
+
+    return (f"{index}{where} [{unit}]: best {flat[best]:.4g} at {at(best)}; worst "
+            f"{flat[worst]:.4g} at {at(worst)} ({values.size} designs)")
+
+
+def parse_vary(text: str) -> tuple[str, NDArray[np.float64]]:
+    """A command-line ``--vary NAME=START:STOP:COUNT`` as a name and its values.
+
+    Parameters
+    ----------
+    text : str
+        ``NAME=START:STOP:COUNT``: a parameter key or ``speed``, the first and last value [its
+        unit] and the number of evenly spaced values (``COUNT >= 1``; 1 gives START only), e.g.
+        ``secondary_stiffness=4e5:1.2e6:9``.
+
+    Returns
+    -------
+    (str, ndarray)
+        The name and ``numpy.linspace(START, STOP, COUNT)`` [its unit].
+
+    Raises
+    ------
+    ParameterError
+        Text not of that form, or an unknown name (key ``--vary``).
+    """
+    allowed = ("NAME=START:STOP:COUNT with NAME a parameter key or speed, START and STOP "
+               "numbers, COUNT an integer >= 1")
+    name, sep, rest = str(text).partition("=")
+    parts = rest.split(":")
+    if not sep or len(parts) != 3:
+        raise ParameterError("--vary", text, allowed)
+    name = name.strip()
+    if name != "speed" and name not in PARAMETER_INFO:
+        raise ParameterError("--vary", text, f"{allowed}; unknown name {name!r} (known: "
+                             f"{', '.join(PARAMETER_INFO)}, speed)")
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+        count = int(parts[2])
+    except ValueError:
+        raise ParameterError("--vary", text, allowed) from None
+    if count < 1 or not (math.isfinite(start) and math.isfinite(stop)):
+        raise ParameterError("--vary", text, allowed)
+    return name, np.linspace(start, stop, count)
