@@ -10,6 +10,10 @@ at the centre, at the positions asked for and at the seat.
 ``coach-model check PARAMS.json [--speeds V ...] [--track NAME ...] [--json]`` runs the design
 check (:func:`coach_model.design.design_check`): exit status 0 when every criterion passes, 1
 when one fails, 2 on bad input.
+``coach-model optimise PARAMS.json --vary NAME=LOW:HIGH ... [--objective M] [--speed V ...]
+[--track NAME ...] [--seed N] [--json]`` optimises the suspension under the design constraints
+(:func:`coach_model.optimise.optimise`): exit 0 when a feasible optimum passes its design check,
+1 otherwise, 2 on bad input.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -118,6 +122,37 @@ def _parser() -> argparse.ArgumentParser:
                             "the mesh check builds twice as many)")
     check.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     check.add_argument("--json", action="store_true", help="print one JSON object")
+    opt = sub.add_parser("optimise", help="suspension optimisation under the design constraints")
+    opt.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
+    opt.add_argument("--vary", action="append", required=True, metavar="NAME=LOW:HIGH",
+                     help="a parameter and its bounds (SI units); repeat for several")
+    opt.add_argument("--objective", default="n_mv_z",
+                     choices=("n_mv_z", "sperling_wz", "a_wb", "a_wk"),
+                     help="comfort index to minimise (default: n_mv_z)")
+    opt.add_argument("--aggregate", default="worst", choices=("worst", "mean"),
+                     help="over the places, speeds and tracks (default: worst)")
+    opt.add_argument("--constraint", action="append", default=None, metavar="NAME[=LIMIT]",
+                     help="a design-check criterion as a constraint, optionally with its limit "
+                          "(default: first_bending, secondary_travel, primary_travel, "
+                          "wheel_load_ratio at their default limits)")
+    opt.add_argument("--no-constraints", action="store_true", help="optimise without constraints")
+    opt.add_argument("--speed", action="append", type=float, default=None, metavar="V",
+                     help=f"running speed [m/s], {MIN_SPEED:g} to {MAX_SPEED:g}; repeat for "
+                          "several (default: 44.4)")
+    opt.add_argument("--track", action="append", default=None, metavar="NAME",
+                     help="track spectrum; repeat for several (default: german_low)")
+    opt.add_argument("--seed", type=int, default=0, metavar="N",
+                     help="seed of the global search (the same seed, the same answer)")
+    opt.add_argument("--maxiter", type=int, default=25, metavar="N",
+                     help="generations of the global search (default: 25)")
+    opt.add_argument("--popsize", type=int, default=8, metavar="N",
+                     help="population per variable (default: 8)")
+    opt.add_argument("--body", choices=("beam", "lumped"), default="beam",
+                     help="flexible finite-element or rigid car body (default: beam)")
+    opt.add_argument("--elements", type=int, default=7, metavar="N",
+                     help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
+    opt.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
+    opt.add_argument("--json", action="store_true", help="print one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -130,6 +165,17 @@ def _check_options(args: argparse.Namespace) -> None:
     """Check the options by the names the user typed, before any file is read."""
     if args.command in ("modes", "ride", "comfort"):
         check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+    if args.command == "optimise":
+        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+        args.variables = dict(_vary(text) for text in args.vary)
+        args.constraints = _constraints(args)
+        for v in args.speed or ():
+            check_speed(v, name="--speed")
+        for name in args.track or ():
+            try:
+                track_spectrum(name)
+            except ParameterError as exc:
+                raise ParameterError("--track", name, exc.allowed) from None
     if args.command == "check":
         check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS // 2)
         for v in args.speeds or ():
@@ -145,6 +191,61 @@ def _check_options(args: argparse.Namespace) -> None:
             args.spectrum = track_spectrum(args.track)
         except ParameterError as exc:
             raise ParameterError("--track", args.track, exc.allowed) from None
+
+
+def _vary(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME=LOW:HIGH`` as (name, (low, high)), else ParameterError("--vary")."""
+    allowed = "NAME=LOW:HIGH with a coach parameter's key and two numbers in SI units"
+    name, _, bounds = text.partition("=")
+    low, _, high = bounds.partition(":")
+    try:
+        return name.strip(), (float(low), float(high))
+    except ValueError:
+        raise ParameterError("--vary", text, allowed) from None
+
+
+def _constraints(args: argparse.Namespace) -> Any:
+    """The --constraint options as the optimiser's mapping (None: its defaults; []: none)."""
+    if args.no_constraints:
+        return []
+    if not args.constraint:
+        return None
+    out: dict[str, float | None] = {}
+    for text in args.constraint:
+        name, _, limit = text.partition("=")
+        try:
+            out[name.strip()] = float(limit) if limit else None
+        except ValueError:
+            raise ParameterError("--constraint", text,
+                                 "NAME or NAME=LIMIT with a number") from None
+    return out
+
+
+def _optimise(args: argparse.Namespace) -> int:
+    from .optimise import optimise  # lazy: scipy.optimize is slow to import
+
+    params = CoachParameters.from_json(args.params)
+    options = {"objective": args.objective, "aggregate": args.aggregate,
+               "constraints": args.constraints, "seed": args.seed, "maxiter": args.maxiter,
+               "popsize": args.popsize, "body": args.body, "n_elements": args.elements,
+               "seat": not args.no_seat}
+    if args.speed:
+        options["speeds"] = args.speed
+    if args.track:
+        options["tracks"] = args.track
+    try:
+        result = optimise(params, args.variables, **options)
+    except ParameterError as exc:
+        key = exc.key
+        if key.startswith("variables["):
+            raise ParameterError(f"--vary {key[11:-2]}", exc.value, exc.allowed) from None
+        if key in ("variables", "constraints", "speeds", "tracks", "seed"):
+            option = {"variables": "--vary", "constraints": "--constraint",
+                      "speeds": "--speed", "tracks": "--track", "seed": "--seed"}[key]
+            raise ParameterError(option, exc.value, exc.allowed) from None
+        raise
+    sys.stdout.write((result.to_json() if args.json else str(result)) + "\n")
+    return 0 if (result.success and result.check.passed) else 1
 
 
 def _write_preset(args: argparse.Namespace) -> None:
@@ -269,8 +370,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success (and for ``--help``), 1 when a design check fails, 2 on bad
-        input (the one-line message
+        Exit status: 0 on success (and for ``--help``), 1 when a design check (or the check of
+        an optimum) fails, 2 on bad input (the one-line message
         goes to standard error) and when no arguments are given (the help goes to standard
         error).
     """
@@ -288,6 +389,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "preset":
             _write_preset(args)
             return 0
+        if args.command == "optimise":
+            return _optimise(args)
         if args.command == "check":
             params = CoachParameters.from_json(args.params)
             check = design_check(params, speeds=args.speeds or DEFAULT_SPEEDS,

@@ -364,3 +364,18 @@ def test_check_exit_status_follows_the_verdict(capsys, params_file, tmp_path):
                        (["--elements", "400"], "--elements")):
         status, _, err = run(capsys, ["check", params_file, *argv])
         assert status == 2 and word in err and len(err.strip().splitlines()) == 1
+
+
+def test_optimise_reaches_the_active_travel_limit_and_refuses_bad_bounds(capsys, params_file):
+    """One variable (secondary damping) with the secondary travel limited to 5 mm: the optimum
+    sits on the limit (tests/test_optimise.py finds the same damping by an independent root);
+    the JSON names the active constraint; bad --vary options exit 2 naming --vary."""
+    status, out, _ = run(capsys, ["optimise", params_file, "--vary",
+                                  "secondary_damping=20000:200000", "--constraint",
+                                  "secondary_travel=0.005", "--json"])
+    assert status == 0
+    result = json.loads(out)
+    assert "secondary_travel" in result["active"]
+    for bad in ("secondary_dampin=1:2", "secondary_damping=1:x", "secondary_damping=-5:2"):
+        status, _, err = run(capsys, ["optimise", params_file, "--vary", bad])
+        assert status == 2 and "--vary" in err and len(err.strip().splitlines()) == 1
