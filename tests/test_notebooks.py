@@ -1,33 +1,36 @@
-"""Batch runs of the notebooks through papermill's Python API (interactive section off).
+"""Batch runs of the notebooks through papermill's Python API (interactive section off), and the
+figures they save checked against the package's own numbers.
 
-Oracles: the DOF count ``2 (N + 1) + 4 + 4 + 1`` of a beam model with elastic contact and a seat
-(and ``2 + 4 + 4`` for the lumped body without seat) shows that the injected parameters reach the
-model; a softened body (EI = 2e9 N m^2) must fail the 10 Hz design check (free-free first bending
-of a uniform beam ``(4.730^2 / 2 pi) sqrt(EI / (m L^4))`` is 7.1 Hz for 1280 kg/m over 25 m);
-a bad parameter must stop the run with the package's ParameterError naming it.
+One run per notebook with overrides (so that a parameter that does not reach the model, or a
+figure that is empty or wrong, fails), and one refused parameter. Oracles: the DOF count
+``2 (N + 1) + 4 + 4 + 1`` of a beam model with elastic contact and a seat; each figure's trace
+data (read back from the notebook's ``application/vnd.plotly.v1+json`` outputs, plotly's typed
+arrays decoded) equal to what the package computes for the same parameters.
 """
 
 from __future__ import annotations
 
-import json
-import math
+import base64
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 papermill = pytest.importorskip("papermill")
 nbformat = pytest.importorskip("nbformat")
 
-from coach_model import presets  # noqa: E402
+from coach_model import build_model, harmonic_response, presets, undamped_modes  # noqa: E402
+from coach_model.comfort import comfort_against_speed, ride_comfort  # noqa: E402
+from coach_model.plots.coach import FLOOR_Y, coach_geometry, mode_dof_vector  # noqa: E402
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
-MODAL = NOTEBOOKS / "01_modal_analysis.ipynb"
+PLOTLY = "application/vnd.plotly.v1+json"
 
 
-def _run(tmp_path: Path, name: str, **parameters):
-    output = tmp_path / name
+def _run(tmp_path: Path, notebook: str, **parameters):
+    output = tmp_path / f"out_{notebook}"
     papermill.execute_notebook(
-        str(MODAL), str(output), parameters={"interactive": False, **parameters},
+        str(NOTEBOOKS / notebook), str(output), parameters={"interactive": False, **parameters},
         kernel_name="python3", progress_bar=False, log_output=False, cwd=str(NOTEBOOKS),
         store_widget_state=False)
     return nbformat.read(output, as_version=4)
@@ -38,94 +41,158 @@ def _stdout(notebook) -> str:
                    for output in cell.get("outputs", []) if output.get("output_type") == "stream")
 
 
+def _array(value):
+    """A plotly JSON array: a list, or a typed array {"dtype", "bdata"[, "shape"]}."""
+    if isinstance(value, dict) and "bdata" in value:
+        data = np.frombuffer(base64.b64decode(value["bdata"]), dtype=value["dtype"])
+        shape = value.get("shape")
+        if shape:
+            data = data.reshape([int(n) for n in str(shape).split(",")])
+        return data.astype(float)
+    return np.array([np.nan if v is None else v for v in value], dtype=float)
+
+
+def _figures(notebook) -> dict[str, dict]:
+    """The notebook's plotly figures by title (titles are distinct)."""
+    out = {}
+    for cell in notebook.cells:
+        for output in cell.get("outputs", []):
+            figure = output.get("data", {}).get(PLOTLY)
+            if figure is not None:
+                title = figure["layout"]["title"]["text"]
+                assert title not in out, f"two figures titled {title!r}"
+                out[title] = figure
+    return out
+
+
+def _figure(figures: dict[str, dict], start: str) -> dict:
+    found = [f for title, f in figures.items() if title.startswith(start)]
+    assert len(found) == 1, f"{start!r}: {list(figures)}"
+    return found[0]
+
+
+def _trace(figure: dict, name: str) -> dict:
+    found = [t for t in figure["data"] if t.get("name") == name]
+    assert len(found) == 1, name
+    return found[0]
+
+
 @pytest.mark.slow
-def test_modal_notebook_runs_with_overrides(tmp_path):
-    n = 10
-    notebook = _run(tmp_path, "soft.ipynb", body_bending_stiffness=2e9, n_elements=n)
+def test_coach_and_model_notebook(tmp_path):
+    overrides = {"wheelbase": 2.8, "seat_position": 18.0}
+    notebook = _run(tmp_path, "01_coach_and_model.ipynb", overrides=overrides, n_elements=10)
+    params = presets.modern_coach(**overrides)
+    model = build_model(params, n_elements=10)
     text = _stdout(notebook)
-    assert f"{n} elements, seat True: {2 * (n + 1) + 4 + 4 + 1} DOFs" in text
-    assert "EI = 2e+09 N m^2" in text
-    # The uniform free-free beam's first bending, 4.730^2 / (2 pi) sqrt(EI / (m L^4)), is
-    # 7.1 Hz here: well under the 10 Hz minimum, so the check must fail.
-    coach = presets.modern_coach()
-    free_free = 4.730**2 / (2 * math.pi) * math.sqrt(
-        2e9 / (coach.body_mass / coach.body_length * coach.body_length**4))
-    assert free_free < 10.0
-    assert "FAIL" in text and "PASS" not in text
-    assert "interactive section skipped" in text
-    kinds = {key for cell in notebook.cells for output in cell.get("outputs", [])
-             for key in output.get("data", {})}
-    assert "application/vnd.plotly.v1+json" in kinds  # the static figures were produced
+    assert f"beam body, 10 elements, seat True: {2 * 11 + 4 + 4 + 1} DOFs" in text
+    html = "".join(output.get("data", {}).get("text/html", "") for cell in notebook.cells
+                   for output in cell.get("outputs", []))
+    assert "override in the parameters cell" in html
+    figures = _figures(notebook)
+    side = _figure(figures, "The coach from the side")
+    # each wheel circle is centred on its axle at the overridden wheelbase
+    x = _array(_trace(side, "axles")["x"])
+    pieces = [piece[np.isfinite(piece)] for piece in np.split(x, np.where(np.isnan(x))[0])]
+    centres = [np.mean(piece[:-1]) for piece in pieces if piece.size]  # last point = first
+    np.testing.assert_allclose(centres, params.axle_positions, atol=1e-9)
+    np.testing.assert_allclose(_trace(side, "seat")["x"], [18.0])
+    matrices = _figure(figures, "Assembled matrices")
+    beam_k = [t for t in matrices["data"] if t["name"].startswith("beam") and t["name"][-1] == "K"]
+    z = _array(beam_k[0]["z"])
+    size = np.abs(model.K)
+    with np.errstate(divide="ignore"):
+        expected = np.where(size > 0, np.log10(size / size.max()), np.nan)
+    np.testing.assert_allclose(z, expected, atol=1e-12)
 
 
 @pytest.mark.slow
-def test_modal_notebook_reads_a_parameters_file(tmp_path):
-    path = tmp_path / "coach.json"
-    presets.modern_coach(secondary_stiffness=1.0e6).to_json(path)
-    assert json.loads(path.read_text())["secondary_stiffness"] == 1.0e6
-    notebook = _run(tmp_path, "file.ipynb", params_path=str(path), body="lumped", seat=False)
+def test_natural_modes_notebook(tmp_path):
+    ei = 2e9
+    notebook = _run(tmp_path, "02_natural_modes.ipynb", overrides={"body_bending_stiffness": ei},
+                    mode_numbers=[1, 6], convergence_elements=8)
+    params = presets.modern_coach(body_bending_stiffness=ei)
+    modes = undamped_modes(build_model(params))
     text = _stdout(notebook)
-    assert "secondary k = 1e+06 N/m" in text
-    assert f"lumped body, seat False: {2 + 4 + 4} DOFs" in text
-    assert "not applicable" in text  # no bending mode in a rigid body
+    assert "FAIL" in text and "PASS" not in text  # 2e9 N m^2: first bending near 7 Hz
+    figures = _figures(notebook)
+    index = 5
+    drawing = _figure(figures, f"Mode 6: {modes.labels[index]}, "
+                               f"{modes.frequencies_hz[index]:.3f} Hz")
+    assert len(drawing["frames"]) == 16
+    geometry = coach_geometry(modes.model, mode_dof_vector(modes, index), scale=0.6)
+    body = next(t for t in drawing["data"] if t["name"] == "body")
+    np.testing.assert_allclose(_array(body["y"]), geometry["body"][1], atol=1e-12)
+    n = 101
+    w = modes.body_shapes(np.linspace(0, params.body_length, n))[:, index]
+    floor = _array(body["y"])[:n] - FLOOR_Y
+    np.testing.assert_allclose(floor / floor[np.argmax(np.abs(floor))],
+                               w / w[np.argmax(np.abs(w))], atol=1e-9)
+    assert _figure(figures, "Mode 1:")
+    convergence = _figure(figures, "Convergence of the first body bending")
+    reference = next(t for t in convergence["data"] if t["name"].startswith("reference"))
+    fine = undamped_modes(build_model(params, n_elements=32)).first_bending_frequency_hz
+    np.testing.assert_allclose(_array(reference["y"]), [fine, fine], rtol=1e-12)
+    comparison = _figure(figures, "Natural frequencies by mode")
+    beam = next(t for t in comparison["data"] if t["name"] == "beam")
+    assert modes.first_bending_frequency_hz in list(_array(beam["y"]))
+    shapes = comparison["layout"]["shapes"]
+    assert any(s.get("y0") == 10.0 and s.get("y1") == 10.0 for s in shapes)  # the 10 Hz line
 
 
 @pytest.mark.slow
-def test_modal_notebook_refuses_bad_parameter(tmp_path):
-    with pytest.raises(papermill.PapermillExecutionError) as failure:
-        _run(tmp_path, "bad.ipynb", n_elements=0)
-    assert failure.value.ename == "ParameterError"
-    assert "n_elements = 0" in failure.value.evalue
-    assert "500" in failure.value.evalue
-
-
-# --- 02_ride_response.ipynb --------------------------------------------------------------------
-# Oracles: the DOF count 2 (N + 1) + 4 + 4 + 1 shows that n_elements reaches the model; the speed
-# printed in km/h is 3.6 times the injected m/s; the injected track class and outputs are named
-# in the printed tables; nine static figures are made; a bad speed or track stops the run with
-# the package's ParameterError naming the value and the allowed range.
-
-RIDE = NOTEBOOKS / "02_ride_response.ipynb"
-
-
-def _run_ride(tmp_path: Path, name: str, **parameters):
-    output = tmp_path / name
-    papermill.execute_notebook(
-        str(RIDE), str(output), parameters={"interactive": False, **parameters},
-        kernel_name="python3", progress_bar=False, log_output=False, cwd=str(NOTEBOOKS),
-        store_widget_state=False)
-    return nbformat.read(output, as_version=4)
+def test_transient_harmonic_notebook(tmp_path):
+    notebook = _run(tmp_path, "03_transient_harmonic.ipynb", speeds=[40.0], wavelength=20.0,
+                    harmonic_frequency_hz=1.5, duration=4.0, seat=True)
+    model = build_model(presets.modern_coach())
+    time = np.arange(0.0, 4.0, 2e-3)
+    figures = _figures(notebook)
+    in_phase = _figure(figures, "Transient harmonic response, a = 0.02 m, f = 1.5 Hz, all axles")
+    wave = _figure(figures, "Transient harmonic response, a = 0.02 m, f = 2 Hz, travelling wave "
+                            "of 20 m at v = 40 m/s")
+    for figure, response in (
+            (in_phase, harmonic_response(model, time, amplitude=0.02, frequency_hz=1.5,
+                                         in_phase=True)),
+            (wave, harmonic_response(model, time, amplitude=0.02, wavelength=20.0,
+                                     speed=40.0))):
+        for name in response.names:
+            trace = _trace(figure, f"{name} [{response.unit(name)}]")
+            np.testing.assert_allclose(_array(trace["y"]), response[name], rtol=1e-9,
+                                       atol=1e-12)
+    assert len(wave["data"]) == 4 + 4  # four outputs and the track under each axle
 
 
 @pytest.mark.slow
-def test_ride_notebook_runs_with_overrides(tmp_path):
-    n, speed = 10, 30.0
-    outputs = ["body_acceleration@6.25", "seat_acceleration", "secondary_deflection_2"]
-    notebook = _run_ride(tmp_path, "ride.ipynb", speed=speed, track="FRA4", n_elements=n,
-                         outputs=outputs, speeds=[20.0, 40.0])
-    text = _stdout(notebook)
-    assert f"{n} elements, seat True: {2 * (n + 1) + 4 + 4 + 1} DOFs" in text
-    assert f"v = {speed:g} m/s ({3.6 * speed:.0f} km/h)" in text
-    assert "US FRA class 4" in text and "FRA class 4" in text
-    assert "outputs: " + ", ".join(outputs) in text
-    assert "body_acceleration@6.25 [m/s^2]" in text and "secondary_deflection_2 [m]" in text
-    assert "20 m/s" in text and "40 m/s" in text and "60 m/s" not in text
-    assert "modal_coupling = " in text
-    assert "interactive section skipped" in text
-    figures = [output for cell in notebook.cells for output in cell.get("outputs", [])
-               if "application/vnd.plotly.v1+json" in output.get("data", {})]
-    assert len(figures) == 9
+def test_random_response_and_comfort_notebook(tmp_path):
+    overrides = {"secondary_damping": 2.5e4}
+    notebook = _run(tmp_path, "04_random_response_and_comfort.ipynb", overrides=overrides,
+                    speed=30.0, speeds=[20.0, 40.0], tracks=["FRA5"])
+    model = build_model(presets.modern_coach(**overrides))
+    comfort = ride_comfort(model, "FRA5", speed=30.0)
+    figures = _figures(notebook)
+    profile = _figure(figures, "Comfort along the body")
+    np.testing.assert_allclose(_array(_trace(profile, "n_mv_z along the floor")["y"]),
+                               comfort.profile("n_mv_z"), rtol=1e-9)
+    seat = comfort.index("seat_acceleration")
+    trace = _trace(profile, f"a_wb at the seat (x = {comfort.seat_position:g} m)")
+    np.testing.assert_allclose(_array(trace["y"]), [comfort.measure("a_wb")[seat]], rtol=1e-9)
+    spectra = _figure(figures, "Acceleration spectra")
+    np.testing.assert_allclose(_array(_trace(spectra, "seat")["y"]), comfort.psd_per_hz[:, seat],
+                               rtol=1e-9)
+    assert spectra["layout"]["yaxis"]["exponentformat"] == "power"
+    study = comfort_against_speed(model, ["FRA5"], speeds=[20.0, 40.0])
+    speed_figure = _figure(figures, "n_mv_z [-] against speed")
+    np.testing.assert_allclose(_array(_trace(speed_figure, "seat, FRA class 5")["y"]),
+                               study.measure("n_mv_z")[0, :, seat], rtol=1e-9)
+    assert f"N_MV,z {comfort.measure('n_mv_z')[seat]:.3f}" in _stdout(notebook)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("parameters, message", [
-    ({"speed": -5}, ["speed = -5", "150 m/s"]),
-    ({"track": "FRA9"}, ["'FRA9'", "FRA1, FRA2, FRA3, FRA4, FRA5, FRA6, german_low"]),
-    ({"duration": -1.0}, ["duration = -1.0", "> 0 [s]"]),
+@pytest.mark.parametrize("notebook, parameters, key", [
+    ("04_random_response_and_comfort.ipynb", {"overrides": {"secondary_stifness": 1e6}},
+     "overrides['secondary_stifness']"),
 ])
-def test_ride_notebook_refuses_bad_parameter(tmp_path, parameters, message):
+def test_notebook_refuses_bad_parameter(tmp_path, notebook, parameters, key):
     with pytest.raises(papermill.PapermillExecutionError) as failure:
-        _run_ride(tmp_path, "bad.ipynb", **parameters)
+        _run(tmp_path, notebook, **parameters)
     assert failure.value.ename == "ParameterError"
-    for part in message:
-        assert part in failure.value.evalue
+    assert failure.value.evalue.startswith(key)
