@@ -369,3 +369,45 @@ def test_frequency_comparison_bad_mapping(beam_model):
         frequency_comparison_plot({})
     with pytest.raises(ParameterError, match="modes_by_name"):
         frequency_comparison_plot({"beam": beam_model})
+
+
+# --- the coach drawings, log axes and limit lines ----------------------------------------------
+
+def test_side_view_puts_every_part_at_its_position(beam_model, preset):
+    from coach_model.plots import COACH_TRACES, coach_side_view
+
+    figure = coach_side_view(beam_model)
+    assert [t.name for t in figure.data] == list(COACH_TRACES)
+    axles = np.array([np.nan if v is None else v for v in figure.data[5].x], dtype=float)
+    pieces = [p[np.isfinite(p)] for p in np.split(axles, np.where(np.isnan(axles))[0])]
+    centres = [p[:-1].mean() for p in pieces if p.size]
+    np.testing.assert_allclose(centres, preset.axle_positions, atol=1e-9)
+    assert list(figure.data[7].x) == [preset.seat_position]
+
+
+def test_deformed_body_follows_the_shape_functions(beam_modes, preset):
+    from coach_model.plots import deformed_coach_plot
+    from coach_model.plots.coach import FLOOR_Y, mode_dof_vector
+
+    index = beam_modes.first_bending_index
+    figure = deformed_coach_plot(beam_modes, index, amplitude=0.5, n_frames=4)
+    body = figure.data[8 + 1]  # after the eight grey traces of the coach at rest
+    x = np.linspace(0.0, preset.body_length, 101)
+    w = beam_modes.model.body_displacement_matrix(x) @ mode_dof_vector(beam_modes, index)
+    np.testing.assert_allclose(np.array(body.y[:101]) - FLOOR_Y, 0.5 * w, atol=1e-12)
+    assert len(figure.frames) == 4
+
+
+def test_log_axes_get_power_ticks_and_a_floor():
+    from coach_model.plots import readable_log_axes
+
+    figure = go.Figure(go.Scatter(x=[1, 10, 100], y=[1e-12, 1e-3, 2e-2]))
+    figure.update_yaxes(type="log")
+    readable_log_axes(figure, decades=6)
+    assert figure.layout.yaxis.exponentformat == "power" and figure.layout.yaxis.dtick == 1
+    assert figure.layout.yaxis.range[0] == pytest.approx(np.log10(2e-2) - 6)
+
+
+def test_frequency_comparison_draws_the_10_hz_line(beam_modes):
+    figure = frequency_comparison_plot({"beam": beam_modes})
+    assert any(s.y0 == 10.0 and s.y1 == 10.0 for s in figure.layout.shapes)
