@@ -14,6 +14,9 @@ when one fails, 2 on bad input.
 [--track NAME ...] [--seed N] [--json]`` optimises the suspension under the design constraints
 (:func:`coach_model.optimise.optimise`): exit 0 when a feasible optimum passes its design check,
 1 otherwise, 2 on bad input.
+``coach-model sweep PARAMS.json --vary NAME=START:STOP:COUNT [--vary ...] [--speed V]
+[--track NAME] --out FILE`` runs a vectorised parameter study
+(:func:`coach_model.studies.sweep`) and writes it as netCDF (``.nc``) or CSV (``.csv``).
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -153,6 +156,26 @@ def _parser() -> argparse.ArgumentParser:
                      help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
     opt.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     opt.add_argument("--json", action="store_true", help="print one JSON object")
+    swp = sub.add_parser("sweep", help="parameter study over a grid, written as netCDF or CSV")
+    swp.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
+    swp.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:COUNT",
+                     help="a parameter (or speed) and COUNT evenly spaced values from START to "
+                          "STOP, both included; repeat for a grid")
+    swp.add_argument("--speed", type=float, default=None, metavar="V",
+                     help=f"running speed [m/s], {MIN_SPEED:g} to {MAX_SPEED:g} (default: 44.4)")
+    swp.add_argument("--track", default="german_low", metavar="NAME",
+                     help="track spectrum (default: german_low)")
+    swp.add_argument("--out", required=True, metavar="FILE",
+                     help="output file: .nc (netCDF) or .csv, chosen by the suffix")
+    swp.add_argument("--index", default="n_mv_z", metavar="M",
+                     help="measure of the one-line summary (default: n_mv_z)")
+    swp.add_argument("--place", default="floor at centre", metavar="PLACE",
+                     help="place of the summary's measure (default: 'floor at centre')")
+    swp.add_argument("--body", choices=("beam", "lumped"), default="beam",
+                     help="flexible finite-element or rigid car body (default: beam)")
+    swp.add_argument("--elements", type=int, default=7, metavar="N",
+                     help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
+    swp.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -176,6 +199,22 @@ def _check_options(args: argparse.Namespace) -> None:
                 track_spectrum(name)
             except ParameterError as exc:
                 raise ParameterError("--track", name, exc.allowed) from None
+    if args.command == "sweep":
+        from .studies.sweep import parse_vary  # lazy: the studies need xarray
+
+        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+        if args.speed is not None:
+            check_speed(args.speed, name="--speed")
+        try:
+            track_spectrum(args.track)
+        except ParameterError as exc:
+            raise ParameterError("--track", args.track, exc.allowed) from None
+        if os.path.splitext(args.out)[1].lower() not in (".nc", ".csv"):
+            raise ParameterError("--out", args.out, "a file name ending in .nc (netCDF) or .csv")
+        try:
+            args.variations = dict(parse_vary(text) for text in args.vary)
+        except ParameterError as exc:
+            raise ParameterError("--vary", exc.value, exc.allowed) from None
     if args.command == "check":
         check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS // 2)
         for v in args.speeds or ():
@@ -246,6 +285,34 @@ def _optimise(args: argparse.Namespace) -> int:
         raise
     sys.stdout.write((result.to_json() if args.json else str(result)) + "\n")
     return 0 if (result.success and result.check.passed) else 1
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from .studies.sweep import study_summary, sweep, write_study
+
+    params = CoachParameters.from_json(args.params)
+    speed = None if "speed" in args.variations else (args.speed or 44.4)
+    try:
+        study = sweep(params, args.variations, speeds=speed, track=args.track,
+                      body=args.body, n_elements=args.elements, seat=not args.no_seat)
+    except ParameterError as exc:
+        if exc.key.startswith("variations"):
+            raise ParameterError("--vary", exc.value, exc.allowed) from None
+        raise
+    try:
+        write_study(study, args.out)
+    except OSError as exc:
+        raise _WriteError(args.out, exc) from None
+    if "first_bending_hz" not in study and args.index == "first_bending_hz":
+        sys.stdout.write(f"wrote {args.out} (the rigid body has no bending mode)\n")
+        return 0
+    try:
+        summary = study_summary(study, index=args.index, place=args.place)
+    except ParameterError as exc:
+        option = {"index": "--index", "place": "--place"}.get(exc.key, exc.key)
+        raise ParameterError(option, exc.value, exc.allowed) from None
+    sys.stdout.write(f"wrote {args.out}: {summary}\n")
+    return 0
 
 
 def _write_preset(args: argparse.Namespace) -> None:
@@ -391,6 +458,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         if args.command == "optimise":
             return _optimise(args)
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "check":
             params = CoachParameters.from_json(args.params)
             check = design_check(params, speeds=args.speeds or DEFAULT_SPEEDS,

@@ -379,3 +379,30 @@ def test_optimise_reaches_the_active_travel_limit_and_refuses_bad_bounds(capsys,
     for bad in ("secondary_dampin=1:2", "secondary_damping=1:x", "secondary_damping=-5:2"):
         status, _, err = run(capsys, ["optimise", params_file, "--vary", bad])
         assert status == 2 and "--vary" in err and len(err.strip().splitlines()) == 1
+
+
+def test_sweep_writes_a_study_that_reopens_with_the_package_values(capsys, params_file, tmp_path):
+    """coach-model sweep: the netCDF file reopens (xarray) with the comfort the package's
+    ride_comfort gives for the same design; bad --vary, --out and values exit 2."""
+    import xarray
+
+    from coach_model import build_model
+    from coach_model.comfort import ride_comfort
+
+    out = tmp_path / "study.nc"
+    status, text, _ = run(capsys, ["sweep", params_file, "--vary",
+                                   "secondary_stiffness=6e5:1.2e6:3", "--speed", "40", "--out",
+                                   out])
+    assert status == 0 and "wrote" in text and "best" in text and "worst" in text
+    with xarray.open_dataset(out) as study:
+        value = float(study["n_mv_z"].sel(secondary_stiffness=9e5, place="floor at centre"))
+    direct = ride_comfort(build_model(presets.modern_coach(secondary_stiffness=9e5)),
+                          "german_low", speed=40.0)
+    assert value == pytest.approx(direct.measure("n_mv_z")[1], rel=1e-9)
+    for argv, word in ((["--vary", "nonsense=1:2:3", "--out", out], "--vary"),
+                       (["--vary", "secondary_stiffness=1:2:0", "--out", out], "--vary"),
+                       (["--vary", "secondary_stiffness=1e5:2e5:2", "--out", "x.txt"], "--out"),
+                       (["--vary", "secondary_stiffness=-1:2:3", "--out", out],
+                        "secondary_stiffness")):
+        status, _, err = run(capsys, ["sweep", params_file, *argv])
+        assert status == 2 and word in err and len(err.strip().splitlines()) == 1

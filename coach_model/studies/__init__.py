@@ -4,6 +4,14 @@
 :mod:`coach_model.studies.sweep`; the sensitivities and the thesis's studies in their modules.
 """
 
+from .sensitivity import (
+    Sensitivities,
+    assembly_derivatives,
+    comfort_sensitivities,
+    eigenvalue_derivatives,
+    frequency_sensitivities,
+    sensitivity_keys,
+)
 from .sweep import (
     COMFORT_VARIABLES,
     DEFLECTIONS,
@@ -14,13 +22,24 @@ from .sweep import (
     sweep,
     write_study,
 )
+from .thesis import ThesisStudy, axial_force_study, crosswind_study, ei_study
 
 __all__ = [
     "COMFORT_VARIABLES",
     "DEFLECTIONS",
     "PLACES",
     "QUANTITIES",
+    "Sensitivities",
+    "ThesisStudy",
+    "assembly_derivatives",
+    "axial_force_study",
+    "comfort_sensitivities",
+    "crosswind_study",
+    "ei_study",
+    "eigenvalue_derivatives",
+    "frequency_sensitivities",
     "parse_vary",
+    "sensitivity_keys",
     "study_summary",
     "sweep",
     "write_study",
