@@ -196,3 +196,112 @@ def test_notebook_refuses_bad_parameter(tmp_path, notebook, parameters, key):
         _run(tmp_path, notebook, **parameters)
     assert failure.value.ename == "ParameterError"
     assert failure.value.evalue.startswith(key)
+
+
+# --- notebooks 05 to 08: the studies -------------------------------------------------------------
+
+@pytest.mark.slow
+def test_lumped_vs_continuous_notebook(tmp_path):
+    from coach_model.studies.thesis import ei_study
+
+    overrides = {"secondary_damping": 3e4}
+    notebook = _run(tmp_path, "05_lumped_vs_continuous.ipynb", overrides=overrides,
+                    ei_values=[1e9, 2e10], speed=30.0, track="FRA4")
+    params = presets.modern_coach(**overrides)
+    study = ei_study(params, bending_stiffness=[1e9, params.body_bending_stiffness, 2e10],
+                     speed=30.0, spectrum="FRA4", measures=["a_wb", "rms"])
+    figure = _figure(_figures(notebook), "Lumped against beam body as EI varies")
+    for name in ("lumped bounce", "beam pitch", "beam first bending"):
+        trace = _trace(figure, name)
+        np.testing.assert_allclose(_array(trace["x"]), study.parameter_values, rtol=1e-12)
+        np.testing.assert_allclose(_array(trace["y"]), study[name], rtol=1e-9)
+    ratio = study["beam a_wb at centre"] / study["lumped a_wb at centre"]
+    np.testing.assert_allclose(_array(_trace(figure, "beam / lumped a_wb at centre")["y"]),
+                               ratio, rtol=1e-9)
+    assert any(s.get("x0") == params.body_bending_stiffness for s in figure["layout"]["shapes"])
+    assert f"beam / lumped a_wb at centre = {ratio[1]:.3f}" in _stdout(notebook)
+
+
+@pytest.mark.slow
+def test_aerodynamics_notebook(tmp_path):
+    from coach_model.model import critical_compression
+    from coach_model.studies.thesis import axial_force_study, crosswind_study
+
+    notebook = _run(tmp_path, "06_aerodynamics.ipynb", axial_forces=[-2e5, 0.0],
+                    added_masses=[0.0, 25.0], seat=False)
+    params = presets.modern_coach()
+    axial = axial_force_study(params, axial_force=[-2e5, 0.0], seat=False)
+    crosswind = crosswind_study(params, added_mass=[0.0, 25.0], seat=False)
+    figures = _figures(notebook)
+    axial_figure = _figure(figures, "Axial force: relative changes")
+    for name in axial.names:
+        np.testing.assert_allclose(_array(_trace(axial_figure, name)["y"]),
+                                   axial.relative_change(name, reference=1), atol=1e-12)
+    cross_figure = _figure(figures, "Crosswind added mass: relative changes")
+    for name in crosswind.names:
+        np.testing.assert_allclose(_array(_trace(cross_figure, name)["y"]),
+                                   crosswind.relative_change(name), atol=1e-12)
+    text = _stdout(notebook)
+    assert f"buckling load of the body on its suspension: {critical_compression(params):.4g} N" \
+        in text
+    change = crosswind.relative_change("first body bending")[1]
+    assert f"first body bending     largest change {change:+.3%}" in text
+
+
+@pytest.mark.slow
+def test_design_review_notebook(tmp_path):
+    from coach_model.design import design_check
+
+    limits = {"sperling_wz": 3.0}
+    notebook = _run(tmp_path, "07_design_review.ipynb", tracks=["german_high"],
+                    speeds=[30.0, 44.4], limits=limits, top=3)
+    check = design_check(presets.modern_coach(), speeds=[30.0, 44.4], tracks=["german_high"],
+                         limits=limits)
+    html = "".join(output.get("data", {}).get("text/html", "") for cell in notebook.cells
+                   for output in cell.get("outputs", []))
+    verdicts = ["PASS" if c.passed else "FAIL" for c in check.criteria]
+    assert html.count(">PASS</td>") == verdicts.count("PASS")
+    assert html.count(">FAIL</td>") == verdicts.count("FAIL")
+    assert "set by the caller" in _stdout(notebook)
+    assert f"verdict: {'PASS' if check.passed else 'FAIL'}" in _stdout(notebook)
+    figures = _figures(notebook)
+    worst = max(check.select("n_mv_z"), key=lambda c: c.value)
+    comfort = ride_comfort(build_model(presets.modern_coach()), "german_high",
+                           speed=worst.speed)
+    profile = _figure(figures, "Comfort along the body")
+    np.testing.assert_allclose(_array(_trace(profile, "n_mv_z along the floor")["y"]),
+                               comfort.profile("n_mv_z"), rtol=1e-9)
+    ranking = _figure(figures, "Sensitivity ranking")
+    assert len(ranking["data"]) == 4  # first bending, bounce, pitch, N_MV,z at the worst place
+    assert all(len(_array(t["x"])) == 3 for t in ranking["data"])
+
+
+@pytest.mark.slow
+def test_parameter_studies_notebook(tmp_path):
+    from coach_model.optimise import optimise
+    from coach_model.studies import sweep
+
+    notebook = _run(tmp_path, "08_parameter_studies_and_optimisation.ipynb", map_points=3,
+                    pareto_points=3, maxiter=1, popsize=2, stiffness_range=[4e5, 1.6e6],
+                    damping_range=[2e4, 8e4], ei_range=[3e9, 9e9])
+    params = presets.modern_coach()
+    figures = _figures(notebook)
+    grid = sweep(params, {"secondary_stiffness": np.geomspace(4e5, 1.6e6, 3),
+                          "secondary_damping": np.geomspace(2e4, 8e4, 3)}, speeds=44.4,
+                 progress=False)
+    maps = [f for title, f in figures.items() if title.startswith("Comfort map")]
+    assert len(maps) == 2
+    suspension = next(f for f in maps if "secondary_stiffness" in f["layout"]["title"]["text"])
+    np.testing.assert_allclose(_array(suspension["data"][0]["z"]),
+                               grid["n_mv_z"].sel(place="floor at centre").values.T, rtol=1e-9)
+    travel = _trace(suspension, "secondary travel (3 sigma) = 0.04 m")
+    np.testing.assert_allclose(
+        _array(travel["z"]), grid["deflection_3sigma"].sel(
+            deflection=["secondary_deflection_1", "secondary_deflection_2"]).max(
+            "deflection").values.T, rtol=1e-9)
+    ei_map = next(f for f in maps if "body_bending_stiffness" in f["layout"]["title"]["text"])
+    assert _trace(ei_map, "first bending = 10 Hz")["contours"]["start"] == 10.0
+    assert _figure(figures, "n_mv_z against secondary_travel")
+    best = optimise(params, {"secondary_stiffness": (4e5, 1.6e6),
+                             "secondary_damping": (2e4, 8e4)}, maxiter=1, popsize=2, seed=0)
+    assert f"n_mv_z: {best.value:.4f} at the optimum" in _stdout(notebook)
