@@ -4,6 +4,19 @@
 :mod:`coach_model.studies.sweep`; the sensitivities and the thesis's studies in their modules.
 """
 
+from .distributed import default_block_size, distributed_sweep
+from .montecarlo import (
+    LogNormal,
+    MonteCarloResult,
+    MonteCarloSummary,
+    Normal,
+    PassengerLoad,
+    Triangular,
+    Uniform,
+    monte_carlo,
+    monte_carlo_summary,
+    wilson_interval,
+)
 from .sensitivity import (
     Sensitivities,
     assembly_derivatives,
@@ -29,18 +42,30 @@ __all__ = [
     "DEFLECTIONS",
     "PLACES",
     "QUANTITIES",
+    "LogNormal",
+    "MonteCarloResult",
+    "MonteCarloSummary",
+    "Normal",
+    "PassengerLoad",
     "Sensitivities",
     "ThesisStudy",
+    "Triangular",
+    "Uniform",
     "assembly_derivatives",
     "axial_force_study",
     "comfort_sensitivities",
     "crosswind_study",
+    "default_block_size",
+    "distributed_sweep",
     "ei_study",
     "eigenvalue_derivatives",
     "frequency_sensitivities",
+    "monte_carlo",
+    "monte_carlo_summary",
     "parse_vary",
     "sensitivity_keys",
     "study_summary",
     "sweep",
+    "wilson_interval",
     "write_study",
 ]
