@@ -17,22 +17,19 @@ TOML (``.toml``) or JSON (``.json``, the same structure). An optional ``[default
 gives keys every case takes unless it sets them; ``[cases.NAME]`` tables are the cases (NAME:
 letters, digits, ``_ - .``; it names the case's directory). Keys of a case:
 
-==============  ================================================================================
-``preset``      a preset of :data:`coach_model.presets.PRESETS` (default ``"modern_coach"``)
-``params``      a JSON file of CoachParameters, relative to the CASES file (replaces ``preset``)
-``overrides``   a table of CoachParameters keys to values [SI units]
-``speeds``      running speeds [m/s], 1 to 150, distinct (required)
-``tracks``      track spectra: ``"FRA1"`` .. ``"FRA6"``, ``"german_low"``, ``"german_high"``
-                (required)
-``limits``      limits replacing the defaults (:data:`coach_model.design.LIMITS` keys) [units]
-``body``        ``"beam"`` (default) or ``"lumped"``
-``n_elements``  beam elements, 1 to 250 (default 7)
-``seat``        with the seat + passenger (default true)
-``timeout_s``   this case's hard time limit [s] (default: ``run_reports``'s ``timeout_s``)
-``description`` one line for the index
-``notebook_parameters``  further parameters of the notebook, passed as they are (e.g.
-                ``{ speed = 30.0 }`` for ``04_random_response_and_comfort.ipynb``)
-==============  ================================================================================
+- ``preset``: a preset of :data:`coach_model.presets.PRESETS` (default ``"modern_coach"``);
+- ``params``: a JSON file of CoachParameters, relative to the CASES file (replaces ``preset``);
+- ``overrides``: a table of CoachParameters keys to values [SI units];
+- ``speeds``: running speeds [m/s], 1 to 150, distinct (required);
+- ``tracks``: track spectra, ``"FRA1"`` .. ``"FRA6"``, ``"german_low"``, ``"german_high"``
+  (required);
+- ``limits``: limits replacing the defaults (:data:`coach_model.design.LIMITS` keys) [units];
+- ``body``: ``"beam"`` (default) or ``"lumped"``; ``n_elements``: beam elements, 1 to 250
+  (default 7); ``seat``: with the seat + passenger (default true);
+- ``timeout_s``: this case's hard time limit [s] (default: ``run_reports``'s ``timeout_s``);
+- ``description``: one line for the index;
+- ``notebook_parameters``: further parameters of the notebook, passed as they are (e.g.
+  ``{ speed = 30.0 }`` for ``04_random_response_and_comfort.ipynb``).
 
 Example (the shipped one: :func:`example_cases`)::
 
