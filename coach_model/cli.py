@@ -17,6 +17,10 @@ when one fails, 2 on bad input.
 ``coach-model sweep PARAMS.json --vary NAME=START:STOP:COUNT [--vary ...] [--speed V]
 [--track NAME] --out FILE`` runs a vectorised parameter study
 (:func:`coach_model.studies.sweep`) and writes it as netCDF (``.nc``) or CSV (``.csv``).
+``coach-model report [CASES] --out DIR [--jobs N] [--overwrite]`` runs the design-review
+notebook for every case of a CASES file (default: the example cases shipped with the package)
+and writes offline HTML reports and ``DIR/index.html`` (:func:`coach_model.report.run_reports`):
+exit 0 when every report was made, 1 when one could not be, 2 on bad input.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -176,6 +180,16 @@ def _parser() -> argparse.ArgumentParser:
     swp.add_argument("--elements", type=int, default=7, metavar="N",
                      help=f"number of beam elements, 1 to {MAX_ELEMENTS} (default: 7)")
     swp.add_argument("--no-seat", action="store_true", help="leave out the seat oscillator")
+    rep = sub.add_parser("report", help="design-review HTML reports of every case of a CASES file")
+    rep.add_argument("cases", metavar="CASES", nargs="?", default=None,
+                     help="CASES file (.toml or .json; default: the example cases shipped with "
+                          "the package, the preset and variants of it)")
+    rep.add_argument("--out", required=True, metavar="DIR",
+                     help="output directory (DIR/index.html, DIR/CASE/report.html)")
+    rep.add_argument("--jobs", type=int, default=None, metavar="N",
+                     help="cases run at once (default: the number of cores)")
+    rep.add_argument("--overwrite", action="store_true",
+                     help="remake the reports already in DIR (kept otherwise)")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -285,6 +299,24 @@ def _optimise(args: argparse.Namespace) -> int:
         raise
     sys.stdout.write((result.to_json() if args.json else str(result)) + "\n")
     return 0 if (result.success and result.check.passed) else 1
+
+
+def _report(args: argparse.Namespace) -> int:
+    from .report import example_cases, run_reports  # lazy: papermill and nbconvert
+
+    if args.jobs is not None:
+        check_int("--jobs", args.jobs, minimum=1, maximum=256)
+    cases = args.cases if args.cases is not None else example_cases()
+    try:
+        run = run_reports(cases, args.out, jobs=args.jobs, overwrite=args.overwrite)
+    except ParameterError as exc:
+        option = {"cases": "CASES", "out_dir": "--out", "jobs": "--jobs"}.get(exc.key, exc.key)
+        raise ParameterError(option, exc.value, exc.allowed) from None
+    made = len(run.results) - len(run.failed)
+    sys.stdout.write(f"{made} of {len(run.results)} reports made; open {run.index}\n")
+    for case in run.failed:
+        sys.stdout.write(f"  failed: {case.name}: {case.error}\n")
+    return run.exit_status
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -456,6 +488,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "preset":
             _write_preset(args)
             return 0
+        if args.command == "report":
+            return _report(args)
         if args.command == "optimise":
             return _optimise(args)
         if args.command == "sweep":

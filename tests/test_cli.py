@@ -406,3 +406,10 @@ def test_sweep_writes_a_study_that_reopens_with_the_package_values(capsys, param
                         "secondary_stiffness")):
         status, _, err = run(capsys, ["sweep", params_file, *argv])
         assert status == 2 and word in err and len(err.strip().splitlines()) == 1
+
+
+def test_report_refuses_a_missing_cases_file_by_name(capsys, tmp_path):
+    status, _, err = run(capsys, ["report", tmp_path / "nope.toml", "--out", tmp_path / "r"])
+    assert status == 2 and "CASES" in err and len(err.strip().splitlines()) == 1
+    status, _, err = run(capsys, ["report", "--out", tmp_path / "r", "--jobs", "0"])
+    assert status == 2 and "--jobs" in err

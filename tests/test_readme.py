@@ -36,10 +36,14 @@ def test_parameter_table_lists_every_key_with_its_unit():
 
 
 def test_main_job_command_runs(tmp_path):
-    """The README's main-job command, minus its install step, runs in an empty folder."""
+    """The README's main-job command, minus its install step, runs in an empty folder and makes
+    the review: an index listing every example case, each with its report."""
+    import json
     import os
     import subprocess
     import sys
+
+    from coach_model.report import load_cases, example_cases
 
     lines = [line.strip() for line in README.splitlines()]
     index = next(i for i, line in enumerate(lines) if line.startswith("Run the main job"))
@@ -49,11 +53,33 @@ def test_main_job_command_runs(tmp_path):
     env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"])
     result = subprocess.run(" && ".join(steps[1:]), shell=True, cwd=tmp_path, env=env,
                             capture_output=True, text=True, check=False)
-    # every step before the design check must succeed (&&); the last step's status is the
-    # design check's verdict: 0 every criterion passes, 1 one fails (the preset fails Sperling's
-    # Wz <= 2.5 over the bogies on German high-interference track), never 2 (bad input)
+    assert result.returncode == 0, result.stderr
+    review = tmp_path / "review"
+    page = (review / "index.html").read_text(encoding="utf-8")
+    cases = load_cases(example_cases())
+    names = [case.name for case in cases]
+    assert len(names) >= 3
+    summary = json.loads((review / "index.json").read_text(encoding="utf-8"))
+    listed = json.dumps(summary)
+    for name in names:
+        assert name in page and name in listed
+        assert (review / name / "report.html").is_file()
+
+
+def test_single_coach_commands_run(tmp_path):
+    """The README's one-coach command line runs; its exit status is the design check's verdict:
+    the preset fails Sperling's Wz <= 2.5 over the bogies on German high-interference track."""
+    import os
+    import subprocess
+    import sys
+
+    lines = [line.strip() for line in README.splitlines()]
+    index = next(i for i, line in enumerate(lines) if line.startswith("The same for one coach"))
+    command = next(line for line in lines[index + 1:] if line.startswith("coach-model preset"))
+    env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"])
+    result = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True,
+                            text=True, check=False)
     assert result.returncode in (0, 1), result.stderr
-    assert "first body bending" in result.stdout
-    assert "seat" in result.stdout and "worst along the floor" in result.stdout
+    assert "first body bending" in result.stdout and "worst along the floor" in result.stdout
     verdict = "design check: PASS" if result.returncode == 0 else "design check: FAIL"
     assert verdict in result.stdout

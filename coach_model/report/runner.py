@@ -28,7 +28,7 @@ __all__ = ["DEFAULT_NOTEBOOK", "NOTEBOOK", "PLOTLY_RENDERER", "CaseResult", "Rep
            "environment", "package_info", "run_reports"]
 
 #: The design-review notebook, by name in the repository's ``notebooks/`` directory.
-NOTEBOOK = "04_random_response_and_comfort.ipynb"
+NOTEBOOK = "07_design_review.ipynb"
 #: Its path in a source checkout (the notebooks are not installed with the package).
 DEFAULT_NOTEBOOK = Path(__file__).resolve().parents[2] / "notebooks" / NOTEBOOK
 #: The plotly renderer the kernel runs with: the figure JSON (for the report) and HTML.
