@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ..comfort.en12299 import WINDOW_S, gaussian_p95_factor
 from ..comfort.ride import simpson_weights
-from ..comfort.sperling import SPECTRAL_FACTOR, sperling_weighting
+from ..comfort.sperling import SPECTRAL_FACTOR
 from ..comfort.weightings import WEIGHTINGS
 from ..model.elements import hermite_shape_functions
 
@@ -171,7 +171,7 @@ def state_eig(Kt: NDArray[np.float64], Ct: NDArray[np.float64]):
     the state matrix ``[[0, I], [-M^-1 K, -M^-1 C]]`` of :func:`coach_model.damped_modes`
     through ``T = diag(L^-T, L^-T)`` (same eigenvalues, eigenvectors ``V = T V'``). One batched
     ``numpy.linalg.eig``. Returns ``(lam, V')``, complex, in LAPACK's order (a conjugate pair
-    adjacent, positive imaginary part first).
+    adjacent, positive imaginary part first). (The sweep uses :func:`modal_state_eig`.)
     """
     n_d, n, _ = Kt.shape
     A = np.zeros((n_d, 2 * n, 2 * n))
@@ -182,24 +182,75 @@ def state_eig(Kt: NDArray[np.float64], Ct: NDArray[np.float64]):
     return lam.astype(complex, copy=False), V.astype(complex, copy=False)
 
 
-def damped_pairing(lam: NDArray[np.complex128], V: NDArray[np.complex128],
-                   Y: NDArray[np.float64], omega: NDArray[np.float64]):
+def modal_state_eig(omega: NDArray[np.float64], Cm: NDArray[np.float64]):
+    """Eigenvalues and right eigenvectors of the state matrices in scaled undamped modal form.
+
+    With the undamped modes ``y = Y q`` (``Kt = Y diag(omega^2) Y^T``) and the state
+    ``z = [omega q; dq/dt]`` the state matrix is ``A'' = [[0, W], [-W, -Cm]]``, ``W =
+    diag(omega)``, ``Cm = Y^T Ct Y``: similar to ``A'`` of :func:`state_eig` through
+    ``T = diag(Y W^-1, Y)`` (same eigenvalues, ``V' = T Z``). ``A''`` is a skew-symmetric part
+    minus a symmetric positive semi-definite one, hence well scaled: LAPACK's ``dgeev``
+    (balancing, Hessenberg QR, back-substitution) converges in fewer sweeps than on ``A'``
+    (measured 5 to 10 % less time for the 25-DOF coach), with eigenvalues equal to rounding.
+    One batched ``numpy.linalg.eig``.
+
+    Parameters
+    ----------
+    omega : ndarray, shape (n_d, n)
+        Undamped angular frequencies [rad/s].
+    Cm : ndarray, shape (n_d, n, n)
+        Modal damping matrices ``Y^T Ct Y`` [1/s], symmetric.
+
+    Returns
+    -------
+    lam : ndarray, shape (n_d, 2n), complex
+        Eigenvalues [1/s] in LAPACK's order (a conjugate pair adjacent, positive imaginary
+        part first).
+    Z : ndarray, shape (n_d, 2n, 2n), complex
+        Right eigenvectors of ``A''`` (columns); the modal displacements are
+        ``Z[:, :n] / omega[:, :, None]``.
+    """
+    n_d, n = omega.shape
+    A = np.zeros((n_d, 2 * n, 2 * n))
+    diagonal = np.arange(n)
+    A[:, diagonal, n + diagonal] = omega
+    A[:, n + diagonal, diagonal] = -omega
+    A[:, n:, n:] = -Cm
+    lam, Z = np.linalg.eig(A)
+    return lam.astype(complex, copy=False), Z.astype(complex, copy=False)
+
+
+def damped_pairing(lam: NDArray[np.complex128], Q: NDArray[np.complex128],
+                   omega: NDArray[np.float64]):
     """Natural frequency [rad/s] and damping ratio of the damped mode paired to each real mode.
 
     A damped *mode* is one eigenvalue of each conjugate pair (positive imaginary part) or a real
     eigenvalue (as :class:`coach_model.modal.DampedModes`). Each undamped mode takes the damped
     mode that resembles it most: the largest mass-weighted modal assurance criterion, one to
-    one (an assignment, as ``DampedModes.undamped_pairs``). In the mass-normalised coordinates
-    ``MAC_ij = |y_i^T v_j|^2 / (v_j^H v_j)`` with ``y`` the orthonormal undamped vectors and
-    ``v`` the displacement part of the damped ones. Where each damped mode's best undamped mode
+    one (an assignment, as ``DampedModes.undamped_pairs``). In the undamped modal coordinates
+    (``v = Y q`` with ``Y`` the orthonormal undamped vectors of the mass-normalised problem and
+    ``v`` the displacement part of a damped mode) ``MAC_ij = |y_i^T v_j|^2 / (v_j^H v_j) =
+    |q_ij|^2 / (q_j^H q_j)``. Where each damped mode's best undamped mode
     is a different one (the usual case) that is the optimal assignment; otherwise
     ``scipy.optimize.linear_sum_assignment`` decides, design by design. Within a cluster of
     undamped frequencies closer than :data:`CLUSTER_TOLERANCE` (relative; e.g. the two bogies'
     pitch, or axle hops 4e-6 apart on the preset) the shapes are arbitrary combinations, so the
-    cluster's damped modes are put in ascending natural frequency instead. ``omega`` (n_d, n)
-    the undamped angular frequencies, ascending [rad/s].
+    cluster's damped modes are put in ascending natural frequency instead.
 
-    Returns ``(natural [rad/s], zeta [-])``, each (n_d, n), in the order of the undamped modes.
+    Parameters
+    ----------
+    lam : ndarray, shape (n_d, 2n), complex
+        Eigenvalues [1/s].
+    Q : ndarray, shape (n_d, n, 2n), complex
+        Modal displacements of the eigenvectors (columns; any scaling), e.g.
+        ``Z[:, :n] / omega[:, :, None]`` of :func:`modal_state_eig`.
+    omega : ndarray, shape (n_d, n)
+        The undamped angular frequencies, ascending [rad/s].
+
+    Returns
+    -------
+    natural, zeta : ndarray, shape (n_d, n)
+        Natural frequency [rad/s] and damping ratio [-], in the order of the undamped modes.
     """
     n_d, two_n = lam.shape
     n = two_n // 2
@@ -207,12 +258,8 @@ def damped_pairing(lam: NDArray[np.complex128], V: NDArray[np.complex128],
     real = np.abs(lam.imag) <= _REAL_TOLERANCE * np.maximum(magnitude, np.finfo(float).tiny)
     is_mode = real | (lam.imag > 0.0)
     zeta_all = -lam.real / np.maximum(magnitude, np.finfo(float).tiny)
-    top = V[:, :n, :]
-    Yt = np.swapaxes(Y, 1, 2)
-    cross_re = Yt @ np.ascontiguousarray(top.real)  # y_i^T v_j in real products
-    cross_im = Yt @ np.ascontiguousarray(top.imag)
-    mac = ((cross_re**2 + cross_im**2)
-           / np.sum(top.real**2 + top.imag**2, axis=1)[:, None, :])
+    power = Q.real**2 + Q.imag**2
+    mac = power / np.sum(power, axis=1)[:, None, :]
     mac = np.where(is_mode[:, None, :], mac, -1.0)
     natural = np.empty((n_d, n))
     zeta = np.empty((n_d, n))
@@ -279,7 +326,7 @@ def pole_pairs(lam: NDArray[np.complex128]) -> tuple[NDArray[np.intp], NDArray[n
 
 # --- random response: pole-pair expansion ----------------------------------------------------
 
-def pair_expansion(lam, V, Li, dof_weights, Ku, Cu):
+def pair_expansion(lam, Z, Q, phi, dof_weights, Ku, Cu):
     """Second-order (pole-pair) form of the receptances from the track to the outputs.
 
     The pole expansion of :class:`coach_model.response.frequency.PoleExpansion`,
@@ -289,19 +336,42 @@ def pair_expansion(lam, V, Li, dof_weights, Ku, Cu):
     ``alpha, beta, gamma`` (per output and axle) and real ``S = p_a + p_b``, ``P = p_a p_b``.
     With ``s^2 = D + S s - P`` this is ``gamma + (alpha' + beta' s) / D(s)``,
     ``alpha' = alpha - P gamma``, ``beta' = beta + S gamma``: half the complex divisions of the
-    pole form, and real matrix products. ``r = d L^-T V'_top``,
-    ``[u v] = V'^-1 [0; L^-1 Ku | 0; L^-1 Cu]`` (one batched solve, no inverse).
+    pole form, and real matrix products. In the scaled modal state of
+    :func:`modal_state_eig` (``V = diag(Phi W^-1, Phi) Z``, ``Phi = L^-T Y`` the
+    mass-normalised undamped shapes): ``r = d Phi Q`` with ``Q = W^-1 Z_top``, and
+    ``[u v] = Z^-1 [0; Phi^T Ku | 0; Phi^T Cu]`` (one batched solve, no inverse).
 
-    Returns ``(S, P, coefficients, constant)``: S, P (n_d, n); coefficients
-    (n_d, n, 2, n_out, 4) ordered alpha', beta'; constant (n_d, n_out, 4) = sum of gamma.
+    Parameters
+    ----------
+    lam : ndarray, shape (n_d, 2n), complex
+        Poles [1/s].
+    Z : ndarray, shape (n_d, 2n, 2n), complex
+        Right eigenvectors of :func:`modal_state_eig`.
+    Q : ndarray, shape (n_d, n, 2n), complex
+        Their modal displacements ``Z[:, :n] / omega[:, :, None]``.
+    phi : ndarray, shape (n_d, n, n)
+        Mass-normalised undamped shapes.
+    dof_weights : ndarray, shape (n_d, n_out, n)
+        Output weights on the DOFs.
+    Ku, Cu : ndarray, shape (n_d, n, 4)
+        Track displacement and velocity inputs.
+
+    Returns
+    -------
+    S, P : ndarray, shape (n_d, n)
+    coefficients : ndarray, shape (n_d, n, 2, n_out, 4)
+        ``alpha'``, ``beta'``.
+    constant : ndarray, shape (n_d, n_out, 4)
+        The sum of ``gamma``.
     """
     n_d, two_n = lam.shape
     n = two_n // 2
-    rhs = np.zeros((n_d, two_n, 8))
-    rhs[:, n:, :4] = Li @ Ku
-    rhs[:, n:, 4:] = Li @ Cu
-    modal = np.linalg.solve(V, rhs.astype(complex))  # (n_d, 2n, 8)
-    right = (dof_weights @ np.swapaxes(Li, 1, 2)) @ V[:, :n, :]  # (n_d, n_out, 2n)
+    phi_t = np.swapaxes(phi, 1, 2)
+    rhs = np.zeros((n_d, two_n, 8), dtype=complex)
+    rhs[:, n:, :4] = phi_t @ Ku
+    rhs[:, n:, 4:] = phi_t @ Cu
+    modal = np.linalg.solve(Z, rhs)  # (n_d, 2n, 8)
+    right = (dof_weights @ phi) @ Q  # (n_d, n_out, 2n)
     a, b = pole_pairs(lam)
     rows = np.arange(n_d)[:, None]
     pa, pb = lam[rows, a], lam[rows, b]  # (n_d, n)
@@ -385,53 +455,6 @@ def _integral(omega, centres, inverse, weights, log_weight, uniform_weight):
     return G
 
 
-def output_spectra(omega, S, P, coefficients, constant, derivatives, delays):
-    """``|H_o(omega)|^2`` of every output for one case: the PSD per unit input PSD.
-
-    ``omega`` (n_f,) [rad/s]; ``S, P`` (n,), ``coefficients`` (n, 2, n_out, 4) and
-    ``constant`` (n_out, 4, direct track weights included) of :func:`pair_expansion`;
-    ``derivatives`` (n_out,); ``delays`` (4,) [s], axle 1 first (0). Returns (n_out, n_f),
-    frequency last (long contiguous inner loops).
-
-    The delays enter as ``exp(-j omega tau) = (1 - t^2 - 2 j t) / (1 + t^2)`` with
-    ``t = tan(omega tau / 2)`` (numpy's vectorised tan is several times faster than its sin and
-    cos of large arguments); ``1 / D(j omega)`` in real arithmetic.
-    """
-    n_f = omega.size
-    n = S.size
-    n_out = coefficients.shape[2]
-    w2 = omega * omega
-    h = np.empty((n, 2, n_f))
-    re = np.subtract.outer(P, w2)  # P - w^2, (n, n_f)
-    im = np.multiply.outer(S, omega)  # -Im D = S w
-    norm = np.multiply(re, re)
-    norm += im * im
-    np.divide(1.0, norm, out=norm)
-    np.multiply(re, norm, out=h[:, 0])  # 1/D = conj(D) / |D|^2
-    np.multiply(im, norm, out=h[:, 1])
-    Z = (coefficients.reshape(n, 2 * n_out * 4).T @ h.reshape(n, 2 * n_f)).reshape(
-        2, n_out, 4, 2, n_f)
-    y_re = Z[1, :, :, 1] * omega
-    np.subtract(Z[0, :, :, 0], y_re, out=y_re)
-    y_re += constant[:, :, None]
-    y_im = Z[1, :, :, 0] * omega
-    y_im += Z[0, :, :, 1]
-    t = np.multiply.outer(delays, 0.5 * omega)  # (4, n_f); axle 1: t = 0
-    np.tan(t, out=t)
-    t2 = t * t
-    scale = 1.0 / (1.0 + t2)
-    cos = (1.0 - t2) * scale
-    sin = 2.0 * t * scale  # exp(-j theta) = cos - j sin
-    total_re = np.sum(y_re * cos + y_im * sin, axis=1)  # (n_out, n_f)
-    total_im = np.sum(y_im * cos - y_re * sin, axis=1)
-    gain = total_re * total_re
-    gain += total_im * total_im
-    power = np.asarray(derivatives)
-    for o in np.flatnonzero(power):
-        gain[o] *= w2 ** int(power[o])
-    return gain
-
-
 def _weighting_squared(name: str, f: NDArray[np.float64]) -> NDArray[np.float64]:
     """``|H(j 2 pi f)|^2`` of an ISO weighting from its public stage coefficients, real arithmetic.
 
@@ -441,55 +464,10 @@ def _weighting_squared(name: str, f: NDArray[np.float64]) -> NDArray[np.float64]
     w = TWO_PI * f
     w2 = w * w
     out = np.ones_like(f)
-    for (b0, b1, b2), (_a0, a1, a2), _kind in WEIGHTINGS[name].stages():
+    for (b0, b1, b2), (_a0, a1, a2), _kind in _stages(name):
         num = (b2 - b0 * w2) ** 2 + (b1 * b1) * w2
         den = (a2 - w2) ** 2 + (a1 * a1) * w2
         out *= num / den
-    return out
-
-
-def comfort_indices(grids, psd_per_hz):
-    """The comfort measures of :func:`coach_model.comfort.ride_comfort` for a block of cases.
-
-    The formulas of ``coach_model.comfort.ride`` (Simpson's rule over the frequency in hertz,
-    ISO Wb / Wk and Sperling's B_z weightings, the EN 12299 Gaussian 95th-percentile estimate),
-    as products of per-case weight vectors with the PSDs. ``grids`` one frequency vector [Hz]
-    per case (the first ``size`` rows of ``psd_per_hz``, (n_c, n_f, n_out)
-    [(m/s^2)^2/Hz], zero-padded). Returns (n_c, 6, n_out) in the order of
-    :data:`coach_model.comfort.ride.MEASURES`.
-    """
-    n_c, n_out, n_f = psd_per_hz.shape
-    sizes = [f.size for f in grids]
-    flat = np.concatenate(grids)
-    wb2_all = _weighting_squared("Wb", flat)
-    wk2_all = _weighting_squared("Wk", flat)
-    weights = np.zeros((n_c, 5, n_f))
-    start = 0
-    for c, f in enumerate(grids):
-        k = sizes[c]
-        w = simpson_weights(f)
-        wb2 = wb2_all[start:start + k]
-        weights[c, 0, :k] = w
-        weights[c, 1, :k] = w * wb2
-        weights[c, 2, :k] = w * wk2_all[start:start + k]
-        weights[c, 3, :k] = w * sperling_weighting(f) ** 2
-        weights[c, 4, :k] = weights[c, 1, :k] * wb2
-        start += k
-    psd_t = np.swapaxes(psd_per_hz, 1, 2)
-    sums = weights[:, :4] @ psd_t  # (n_c, 4, n_out)
-    square = (weights[:, 4, None, :] @ (psd_t * psd_t))[:, 0]  # (n_c, n_out)
-    mean_square_b = sums[:, 1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        nu = np.where(square > 0.0, 2.0 * WINDOW_S * mean_square_b**2 / square, np.inf)
-    nu = np.maximum(nu, 1.0)
-    a_wb = np.sqrt(np.maximum(mean_square_b, 0.0))
-    out = np.empty((n_c, 6, n_out))
-    out[:, 0] = np.sqrt(np.maximum(sums[:, 0], 0.0))
-    out[:, 1] = a_wb
-    out[:, 2] = np.sqrt(np.maximum(sums[:, 2], 0.0))
-    out[:, 3] = 6.0 * a_wb * np.asarray(gaussian_p95_factor(nu))
-    out[:, 4] = 6.0 * a_wb
-    out[:, 5] = SPECTRAL_FACTOR * np.maximum(sums[:, 3], 0.0) ** 0.15
     return out
 
 
@@ -505,3 +483,229 @@ def rms_values(grids, psd):
     for c, (omega, xi, rho) in enumerate(grids):
         weights[c, :omega.size, 0] = simpson_weights(xi) / rho
     return np.sqrt((psd @ weights)[:, :, 0])
+
+
+# --- a block of cases at once: spectra and comfort on padded grids -------------------------------
+
+def spectra_matrices(coefficients: NDArray[np.float64], constant: NDArray[np.float64]):
+    """The pole-pair coefficients of :func:`pair_expansion` as two matrices per design.
+
+    With ``Hre = [Re h; omega Im h; 1]`` and ``Him = [Im h; omega Re h]`` (``h_k = 1 /
+    D_k(j omega)``, rows per pole pair) the receptance of output ``o`` from axle ``i`` is
+    ``Y = Cre Hre + j Cim Him``: ``Re Y = sum_k (alpha'_k Re h_k - beta'_k omega Im h_k) +
+    gamma``, ``Im Y = sum_k (alpha'_k Im h_k + beta'_k omega Re h_k)``; one real matrix product
+    each, no post-processing.
+
+    Parameters
+    ----------
+    coefficients : ndarray, shape (n_d, n, 2, n_out, 4)
+        ``alpha'``, ``beta'`` of :func:`pair_expansion`.
+    constant : ndarray, shape (n_d, n_out, 4)
+        The constant terms (direct track weights included).
+
+    Returns
+    -------
+    Cre : ndarray, shape (n_d, 4 n_out, 2n + 1)
+        Rows ordered (axle, output).
+    Cim : ndarray, shape (n_d, 4 n_out, 2n)
+    """
+    n_d, n, _, n_out, n_axles = coefficients.shape
+    c = np.moveaxis(coefficients, (1, 2), (4, 3))  # (n_d, n_out, 4, 2, n)
+    c = np.swapaxes(c, 1, 2).reshape(n_d, n_axles * n_out, 2, n)  # rows (axle, output)
+    Cre = np.empty((n_d, n_axles * n_out, 2 * n + 1))
+    Cre[:, :, :n] = c[:, :, 0]
+    np.negative(c[:, :, 1], out=Cre[:, :, n:2 * n])
+    Cre[:, :, 2 * n] = np.swapaxes(constant, 1, 2).reshape(n_d, n_axles * n_out)
+    Cim = np.ascontiguousarray(c.reshape(n_d, n_axles * n_out, 2 * n))
+    return Cre, Cim
+
+
+def block_spectra(omega, S, P, Cre, Cim, derivatives, delays):
+    """``|H_o(omega)|^2`` of every output for a block of cases: the PSD per unit input PSD.
+
+    ``|sum_i H_oi(j omega) exp(-j omega tau_i)|^2`` of the pole-pair form of
+    :func:`pair_expansion`, for one or more cases on padded grids (a padded point repeats a
+    case's last frequency; its weights are zero downstream): the real and imaginary parts of
+    each axle's receptance are two batched matrix products with :func:`spectra_matrices`'
+    ``Cre``, ``Cim``, then the axle delays. Works in place on
+    arrays of a few hundred kB per case (cache-sized for blocks of a few cases).
+
+    Parameters
+    ----------
+    omega : ndarray, shape (n_c, n_f)
+        Padded grids [rad/s].
+    S, P : ndarray, shape (n_c, n)
+        ``D_k(s) = s^2 - S_k s + P_k`` per pole pair.
+    Cre, Cim : ndarray, shape (n_c, 4 n_out, 2n + 1) and (n_c, 4 n_out, 2n)
+        From :func:`spectra_matrices`.
+    derivatives : ndarray of int, shape (n_out,)
+        Time derivatives of each output (``|j omega|^(2 d)`` factor).
+    delays : ndarray, shape (n_c, 4)
+        Axle delays [s], axle 1 first (0).
+
+    Returns
+    -------
+    ndarray, shape (n_c, n_out, n_f)
+        ``|H_o|^2``, frequency last.
+
+    Notes
+    -----
+    The delays enter as ``exp(-j omega tau) = (1 - t^2 - 2 j t) / (1 + t^2)`` with
+    ``t = tan(omega tau / 2)`` (numpy's vectorised tan is several times faster than its sin and
+    cos of large arguments); ``1 / D(j omega) = conj(D) / |D|^2`` in real arithmetic.
+    """
+    n_c, n_f = omega.shape
+    n = S.shape[1]
+    rows = Cre.shape[1]
+    n_axles = delays.shape[1]
+    n_out = rows // n_axles
+    w = omega[:, None, :]
+    Hre = np.empty((n_c, 2 * n + 1, n_f))
+    Him = np.empty((n_c, 2 * n, n_f))
+    re = np.subtract(P[:, :, None], (omega * omega)[:, None, :], out=Hre[:, :n])  # P - w^2
+    im = np.multiply(S[:, :, None], w, out=Him[:, :n])  # -Im D = S w
+    norm = re * re
+    norm += np.multiply(im, im, out=Hre[:, n:2 * n])  # (scratch)
+    np.divide(re, norm, out=re)  # Re h
+    np.divide(im, norm, out=im)  # Im h
+    np.multiply(im, w, out=Hre[:, n:2 * n])
+    np.multiply(re, w, out=Him[:, n:])
+    Hre[:, 2 * n] = 1.0
+    y_re = (Cre @ Hre).reshape(n_c, n_axles, n_out, n_f)
+    y_im = (Cim @ Him).reshape(n_c, n_axles, n_out, n_f)
+    t = delays[:, 1:, None] * (0.5 * omega)[:, None, :]  # axle 1: no delay
+    np.tan(t, out=t)
+    t2 = t * t
+    scale = np.add(1.0, t2)
+    np.divide(1.0, scale, out=scale)
+    cos = np.subtract(1.0, t2, out=t2)
+    cos *= scale
+    sin = np.multiply(t, scale, out=t)
+    sin *= 2.0  # exp(-j theta) = cos - j sin
+    cos, sin = cos[:, :, None, :], sin[:, :, None, :]
+    later_re, later_im = y_re[:, 1:], y_im[:, 1:]
+    total_re = np.sum(later_re * cos + later_im * sin, axis=1)
+    total_re += y_re[:, 0]
+    total_im = np.sum(later_im * cos - later_re * sin, axis=1)
+    total_im += y_im[:, 0]
+    gain = np.multiply(total_re, total_re, out=total_re)
+    gain += total_im * total_im
+    power = np.asarray(derivatives)
+    for o in np.flatnonzero(power):
+        gain[:, o] *= (omega * omega) ** int(power[o])
+    return gain
+
+
+def block_simpson_weights(x: NDArray[np.float64], sizes: NDArray[np.intp]) -> NDArray[np.float64]:
+    """:func:`coach_model.comfort.ride.simpson_weights` of every row at once, zero-padded.
+
+    Row ``c`` holds ``sizes[c]`` (>= 3) strictly increasing abscissae, then padding (any
+    values); its weights are those of ``simpson_weights(x[c, :sizes[c]])``, bit for bit (the
+    same operations in the same order; a pair of intervals beyond a row's composite part adds
+    exactly zero), and zero on the padding.
+
+    Parameters
+    ----------
+    x : ndarray, shape (n_c, n_f)
+        Abscissae [any unit].
+    sizes : ndarray of int, shape (n_c,)
+        Points of each row.
+
+    Returns
+    -------
+    ndarray, shape (n_c, n_f)
+        [unit of x].
+    """
+    n_c, n_f = x.shape
+    sizes = np.asarray(sizes, dtype=np.intp)
+    stop = np.where(sizes % 2 == 1, sizes, sizes - 1)  # odd count of the composite part
+    n_pairs = (n_f - 1) // 2
+    w = np.zeros((n_c, n_f))
+    if n_pairs:
+        h = np.diff(x[:, :2 * n_pairs + 1], axis=1)
+        h0, h1 = h[:, 0::2], h[:, 1::2]
+        inside = np.arange(n_pairs)[None, :] < ((stop - 1) // 2)[:, None]
+        h0 = np.where(inside, h0, 1.0)
+        h1 = np.where(inside, h1, 1.0)
+        total = h0 + h1
+        sixth = np.where(inside, total / 6.0, 0.0)
+        w[:, 0:2 * n_pairs:2] += sixth * (2.0 - h1 / h0)
+        w[:, 1:2 * n_pairs:2] += sixth * total**2 / (h0 * h1)
+        w[:, 2:2 * n_pairs + 1:2] += sixth * (2.0 - h0 / h1)
+    even = np.flatnonzero(stop < sizes)
+    if even.size:
+        k = sizes[even]
+        g0 = x[even, k - 2] - x[even, k - 3]
+        g1 = x[even, k - 1] - x[even, k - 2]
+        w[even, k - 1] += (2.0 * g1**2 + 3.0 * g0 * g1) / (6.0 * (g0 + g1))
+        w[even, k - 2] += (g1**2 + 3.0 * g0 * g1) / (6.0 * g0)
+        w[even, k - 3] -= g1**3 / (6.0 * g0 * (g0 + g1))
+    return w
+
+
+@functools.lru_cache(maxsize=8)
+def _stages(name: str):
+    """The analog stages of an ISO weighting (cached: a weighting's constants never change)."""
+    return tuple(WEIGHTINGS[name].stages())
+
+
+def _sperling_squared(f: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sperling_weighting(f) ** 2`` without the square root, for any array shape."""
+    f2 = f * f
+    num = 1.911 * f2 + (0.25 * f2) ** 2
+    den = (1.0 - 0.277 * f2) ** 2 + (1.563 * f - 0.0368 * f2 * f) ** 2
+    b = 0.588 * np.sqrt(num / den)
+    return b * b
+
+
+def block_comfort(f: NDArray[np.float64], sizes: NDArray[np.intp],
+                  psd_per_hz: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The comfort measures of :func:`coach_model.comfort.ride_comfort` for a block of cases.
+
+    The formulas of ``coach_model.comfort.ride`` (Simpson's rule over the frequency in hertz,
+    ISO Wb / Wk and Sperling's B_z weightings, the EN 12299 Gaussian 95th-percentile estimate)
+    as products of per-case weight vectors with the PSDs, every weight vector of the block at
+    once: Simpson's weights by :func:`block_simpson_weights`, the Wb and Wk magnitudes squared
+    and Sperling's ``B_z^2`` evaluated on the whole padded array of grids (closed-form rational
+    functions).
+
+    Parameters
+    ----------
+    f : ndarray, shape (n_c, n_f)
+        Padded grids [Hz] (a padded point: any positive frequency).
+    sizes : ndarray of int, shape (n_c,)
+        Points of each grid.
+    psd_per_hz : ndarray, shape (n_c, n_out, n_f)
+        One-sided PSDs [(m/s^2)^2/Hz] (any finite value on the padding).
+
+    Returns
+    -------
+    ndarray, shape (n_c, 6, n_out)
+        In the order of :data:`coach_model.comfort.ride.MEASURES`.
+    """
+    n_c, n_out, n_f = psd_per_hz.shape
+    w = block_simpson_weights(f, sizes)
+    wb_squared = _weighting_squared("Wb", f)
+    wb2 = w * wb_squared
+    weights = np.empty((n_c, 4, n_f))
+    weights[:, 0] = w
+    weights[:, 1] = wb2
+    np.multiply(w, _weighting_squared("Wk", f), out=weights[:, 2])
+    np.multiply(w, _sperling_squared(f), out=weights[:, 3])
+    psd_t = np.swapaxes(psd_per_hz, 1, 2)
+    sums = weights @ psd_t  # (n_c, 4, n_out)
+    wb2 *= wb_squared
+    square = ((psd_per_hz * psd_per_hz) @ wb2[:, :, None])[:, :, 0]  # (n_c, n_out)
+    mean_square_b = sums[:, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nu = np.where(square > 0.0, 2.0 * WINDOW_S * mean_square_b**2 / square, np.inf)
+    nu = np.maximum(nu, 1.0)
+    a_wb = np.sqrt(np.maximum(mean_square_b, 0.0))
+    out = np.empty((n_c, 6, n_out))
+    out[:, 0] = np.sqrt(np.maximum(sums[:, 0], 0.0))
+    out[:, 1] = a_wb
+    out[:, 2] = np.sqrt(np.maximum(sums[:, 2], 0.0))
+    out[:, 3] = 6.0 * a_wb * np.asarray(gaussian_p95_factor(nu))
+    out[:, 4] = 6.0 * a_wb
+    out[:, 5] = SPECTRAL_FACTOR * np.maximum(sums[:, 3], 0.0) ** 0.15
+    return out

@@ -140,6 +140,8 @@ _SPEED_UNIT = "m/s"
 #: Designs per chunk of the modal part, and (design, speed) cases per chunk of the response.
 _DESIGN_CHUNK = 50
 _CASE_CHUNK = 16
+#: Cases per call of the spectra (their arrays stay in the cache: measured 2 faster than 4, 16).
+_SPECTRA_CHUNK = 1
 #: Most worker threads over the chunks of designs (numpy's LAPACK, BLAS and ufunc loops release
 #: the GIL; BLAS itself runs single-threaded inside the sweep).
 _MAX_WORKERS = 4
@@ -527,16 +529,17 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
                  cases_of) -> None:
     """Everything for one chunk of designs, written into ``out`` at their rows."""
     M = np.array([models[d].M for d in chunk])
+    n_dof = M.shape[1]
     K = np.array([models[d].K for d in chunk])
     C = np.array([models[d].C for d in chunk])
     try:
-        omega, phi, Li, Kt, Y = _batched.undamped(M, K)
+        omega, phi, _li, _kt, _y = _batched.undamped(M, K)
     except np.linalg.LinAlgError as exc:
         raise ParameterError("model", str(exc), "designs whose stiffness is positive "
                              "definite") from None
-    Ct = Li @ C @ np.swapaxes(Li, 1, 2)
-    Ct = 0.5 * (Ct + np.swapaxes(Ct, 1, 2))
-    lam, V = _batched.state_eig(Kt, Ct)
+    Cm = np.swapaxes(phi, 1, 2) @ C @ phi  # Y^T L^-1 C L^-T Y
+    Cm = 0.5 * (Cm + np.swapaxes(Cm, 1, 2))
+    lam, Z = _batched.modal_state_eig(omega, Cm)
     if np.any(lam.real >= 0.0):
         d, k = np.unravel_index(int(np.argmax(lam.real)), lam.shape)
         pole = lam[d, k]
@@ -545,8 +548,9 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
                              f"{-pole.real / max(abs(pole), 1e-300):.3g}",
                              "designs whose every mode is damped")
     rows = np.asarray(chunk)
+    Q = Z[:, :n_dof] / omega[:, :, None]  # modal displacements of the damped modes
     if "modes" in chosen:
-        natural, zeta = _batched.damped_pairing(lam, V, Y, omega)
+        natural, zeta = _batched.damped_pairing(lam, Q, omega)
         out["frequencies_hz"][rows] = omega / _batched.TWO_PI
         out["damping_ratios"][rows] = zeta
         out["damped_natural_frequencies_hz"][rows] = natural / _batched.TWO_PI
@@ -590,41 +594,53 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
     track_weights = np.array(track_weights, dtype=float)
     Ku = np.array([models[d].track_displacement_input for d in chunk])
     Cu = np.array([models[d].track_velocity_input for d in chunk])
-    S, P, coefficients, constant = _batched.pair_expansion(lam, V, Li, dof_weights, Ku, Cu)
+    S, P, coefficients, constant = _batched.pair_expansion(lam, Z, Q, phi, dof_weights, Ku, Cu)
     constant += track_weights
+    Cre, Cim = _batched.spectra_matrices(coefficients, constant)
     n_comfort = len(places) if want_comfort else 0
     local = {d: i for i, d in enumerate(chunk)}
     cases = [(c, d) for d in chunk for c in cases_of[d]]
     for start in range(0, len(cases), _CASE_CHUNK):
         block = cases[start:start + _CASE_CHUNK]
+        index = np.array([local[d] for _, d in block])
+        speeds = np.array([float(plan.case_speed[c]) for c, _ in block])
         grids = []
-        spectra = []
-        for c, d in block:
+        delays = np.empty((len(block), 4))
+        for k, (_c, d) in enumerate(block):
             i = local[d]
-            v = float(plan.case_speed[c])
+            v = float(speeds[k])
             low, high = _band(spectrum, v)
             axles = np.asarray(models[d].axle_positions)
-            delays = (axles - axles[0]) / v
-            grid = _batched.quadrature_grid(lam[i], _batched.TWO_PI * low,
-                                            _batched.TWO_PI * high, float(delays.max()),
-                                            with_density=want_deflections)
-            gain = _batched.output_spectra(grid[0], S[i], P[i], coefficients[i], constant[i],
-                                           derivatives, delays)
-            s_input = np.asarray(spectrum.temporal_psd(grid[0], speed=v), dtype=float)
-            gain *= s_input  # PSD per rad/s, (n_out, n_f)
-            grids.append(grid)
-            spectra.append(gain)
-        size = max(g.shape[1] for g in spectra)
-        psd = np.zeros((len(block), spectra[0].shape[0], size))
-        for k, g in enumerate(spectra):
-            psd[k, :, :g.shape[1]] = g
+            delays[k] = (axles - axles[0]) / v
+            grids.append(_batched.quadrature_grid(lam[i], _batched.TWO_PI * low,
+                                                  _batched.TWO_PI * high,
+                                                  float(delays[k].max()),
+                                                  with_density=want_deflections))
+        sizes = np.array([g[0].size for g in grids])
+        omega_pad = np.empty((len(block), int(sizes.max())))
+        for k, g in enumerate(grids):
+            omega_pad[k, :sizes[k]] = g[0]
+            omega_pad[k, sizes[k]:] = g[0][-1]  # padding: the last frequency again
+        psd = np.empty((len(block), Cre.shape[1] // 4, omega_pad.shape[1]))
+        for k in range(0, len(block), _SPECTRA_CHUNK):  # cache-sized pieces
+            part = slice(k, k + _SPECTRA_CHUNK)
+            i = index[part]
+            psd[part] = _batched.block_spectra(omega_pad[part], S[i], P[i], Cre[i], Cim[i],
+                                               derivatives, delays[part])
+        for v in np.unique(speeds):  # the input PSD per rad/s, one call per speed
+            same = speeds == v
+            psd[same] *= np.asarray(spectrum.temporal_psd(omega_pad[same], speed=float(v)),
+                                    dtype=float)[:, None, :]
         targets = [c for c, _ in block]
         if want_comfort:
-            f = [g[0] / _batched.TWO_PI for g in grids]
-            values = _batched.comfort_indices(f, _batched.TWO_PI * psd[:, :n_comfort])
+            psd_hz = _batched.TWO_PI * psd[:, :n_comfort]
+            values = _batched.block_comfort(omega_pad / _batched.TWO_PI, sizes, psd_hz)
             out["comfort"][targets] = values
         if want_deflections:
-            out["deflections"][targets] = 3.0 * _batched.rms_values(grids, psd[:, n_comfort:])
+            deflection_psd = psd[:, n_comfort:]
+            for k, size in enumerate(sizes):
+                deflection_psd[k, :, size:] = 0.0
+            out["deflections"][targets] = 3.0 * _batched.rms_values(grids, deflection_psd)
 
 
 # --- the dataset -------------------------------------------------------------------------------
