@@ -709,3 +709,90 @@ def block_comfort(f: NDArray[np.float64], sizes: NDArray[np.intp],
     out[:, 4] = 6.0 * a_wb
     out[:, 5] = SPECTRAL_FACTOR * np.maximum(sums[:, 3], 0.0) ** 0.15
     return out
+
+
+def quadrature_grids(poles: NDArray[np.complex128], low: float, high: float,
+                     longest_delay: NDArray[np.float64], with_density: bool) -> list[tuple]:
+    """:func:`quadrature_grid` for several cases of one band at once.
+
+    The tables of all cases are built, sorted, cut to the band (duplicates dropped, as
+    ``numpy.unique``) and padded with ``high`` to one length, and their ``G`` is one batched
+    evaluation (one ``arctan`` call for the whole block, no per-case Python loop over the
+    table); then per case the same inverse interpolation as :func:`quadrature_grid`. Cases
+    whose count of damped poles differs from the first case's go through
+    :func:`quadrature_grid` one by one.
+
+    Parameters
+    ----------
+    poles : ndarray, shape (n_c, 2n), complex
+        Poles of each case [1/s].
+    low, high : float
+        The band [rad/s].
+    longest_delay : ndarray, shape (n_c,)
+        Longest axle delay of each case [s].
+    with_density : bool
+        Also return ``xi`` and ``rho`` at the grid points.
+
+    Returns
+    -------
+    list of tuple
+        ``(omega, xi, rho)`` per case, as :func:`quadrature_grid`.
+    """
+    n_c = poles.shape[0]
+    keep = (poles.imag > 0.0) & (poles.real < 0.0)
+    counts = keep.sum(axis=1)
+    same = counts == counts[0]
+    out: list[tuple | None] = [None] * n_c
+    for c in np.flatnonzero(~same):
+        out[c] = quadrature_grid(poles[c], low, high, float(longest_delay[c]), with_density)
+    rows = np.flatnonzero(same)
+    if rows.size:
+        m = int(counts[0])
+        p = poles[rows][keep[rows]].reshape(rows.size, m)
+        centres, widths = p.imag, -p.real
+        inverse = 1.0 / widths
+        log_weight = _LOG_POINTS / math.log(high / low)
+        uniform = _DELAY_POINTS * np.asarray(longest_delay, dtype=float)[rows] / TWO_PI
+        spread = (centres[:, :, None] + widths[:, :, None] * _SPREAD).reshape(rows.size, -1)
+        table = np.concatenate([np.broadcast_to(_log_points(low, high),
+                                                (rows.size, _LOG_POINTS)), spread], axis=1)
+        table.sort(axis=1)
+        valid = (table > low) & (table < high)
+        valid[:, 1:] &= table[:, 1:] != table[:, :-1]
+        sizes = valid.sum(axis=1) + 2
+        width = int(sizes.max())
+        padded = np.full((rows.size, width), high)
+        padded[:, 0] = low
+        inside = np.arange(width - 2)[None, :] < (sizes - 2)[:, None]
+        body = padded[:, 1:-1]
+        body[inside] = table[valid]
+        x = padded[:, :, None] - centres[:, None, :]
+        x *= inverse[:, None, :]
+        np.arctan(x, out=x)
+        G = (x @ np.full((m, 1), _PEAK_POINTS / math.pi))[:, :, 0]
+        G += log_weight * np.log(padded) + uniform[:, None] * padded
+        ones = np.full(m, _PEAK_POINTS / math.pi)
+        for k, c in enumerate(rows):
+            size = int(sizes[k])
+            t, g = padded[k, :size], G[k, :size]  # low, the table in the band, high
+            count = math.ceil(g[-1] - g[0]) + 1
+            count += 1 - count % 2
+            omega = np.interp(np.linspace(g[0], g[-1], count), g, t)
+            omega[0], omega[-1] = low, high
+            omega = np.unique(omega)
+            if not with_density:
+                out[c] = (omega, None, None)
+                continue
+            xo = np.subtract.outer(omega, centres[k])
+            xo *= inverse[k]
+            rho = np.multiply(xo, xo)
+            rho += 1.0
+            rho *= widths[k]
+            np.divide(1.0, rho, out=rho)
+            rho = rho @ ones
+            rho += log_weight / omega + uniform[k]
+            np.arctan(xo, out=xo)
+            xi = xo @ ones
+            xi += log_weight * np.log(omega) + uniform[k] * omega
+            out[c] = (omega, xi, rho)
+    return out  # type: ignore[return-value]

@@ -604,18 +604,19 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
         block = cases[start:start + _CASE_CHUNK]
         index = np.array([local[d] for _, d in block])
         speeds = np.array([float(plan.case_speed[c]) for c, _ in block])
-        grids = []
         delays = np.empty((len(block), 4))
         for k, (_c, d) in enumerate(block):
-            i = local[d]
-            v = float(speeds[k])
-            low, high = _band(spectrum, v)
             axles = np.asarray(models[d].axle_positions)
-            delays[k] = (axles - axles[0]) / v
-            grids.append(_batched.quadrature_grid(lam[i], _batched.TWO_PI * low,
-                                                  _batched.TWO_PI * high,
-                                                  float(delays[k].max()),
-                                                  with_density=want_deflections))
+            delays[k] = (axles - axles[0]) / speeds[k]
+        grids: list[Any] = [None] * len(block)
+        for v in np.unique(speeds):  # one batched grid computation per band
+            same = np.flatnonzero(speeds == v)
+            low, high = _band(spectrum, float(v))
+            found = _batched.quadrature_grids(lam[index[same]], _batched.TWO_PI * low,
+                                              _batched.TWO_PI * high, delays[same].max(axis=1),
+                                              with_density=want_deflections)
+            for k, grid in zip(same, found, strict=True):
+                grids[k] = grid
         sizes = np.array([g[0].size for g in grids])
         omega_pad = np.empty((len(block), int(sizes.max())))
         for k, g in enumerate(grids):
