@@ -949,7 +949,9 @@ def monte_carlo_summary(dataset: Any) -> MonteCarloSummary:
                                     "track": str(track), "unit": var.attrs.get("units", "-"),
                                     **_stats(v)})
     criteria = []
-    names = [str(k)[6:] for k in dataset.data_vars if str(k).startswith("fails_")]
+    order = [*LIMITS, "any"]  # a fixed order, whatever the file's variable order
+    names = sorted((str(k)[6:] for k in dataset.data_vars if str(k).startswith("fails_")),
+                   key=lambda c: order.index(c) if c in order else len(order))
     for crit in names:
         var = dataset[f"fails_{crit}"]
         limit = var.attrs.get("limit")
