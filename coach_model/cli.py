@@ -21,6 +21,10 @@ when one fails, 2 on bad input.
 notebook for every case of a CASES file (default: the example cases shipped with the package)
 and writes offline HTML reports and ``DIR/index.html`` (:func:`coach_model.report.run_reports`):
 exit 0 when every report was made, 1 when one could not be, 2 on bad input.
+``coach-model montecarlo STUDY.json [--samples N] [--seed S] [--scheduler ADDRESS] [--json]
+--out FILE`` runs a Monte Carlo study (:func:`coach_model.studies.monte_carlo`; the study file's
+format in :mod:`coach_model.studies.study_file`), locally or on a Dask cluster, writes the
+samples (``.nc`` or ``.csv``) and prints the failure probabilities.
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -190,6 +194,20 @@ def _parser() -> argparse.ArgumentParser:
                      help="cases run at once (default: the number of cores)")
     rep.add_argument("--overwrite", action="store_true",
                      help="remake the reports already in DIR (kept otherwise)")
+    mc = sub.add_parser("montecarlo", help="Monte Carlo over uncertain parameters and tracks")
+    mc.add_argument("study", metavar="STUDY.json", help="study file (coach_model.studies."
+                                                          "study_file)")
+    mc.add_argument("--samples", type=int, default=None, metavar="N",
+                    help="number of designs (overrides the study file)")
+    mc.add_argument("--seed", type=int, default=None, metavar="S",
+                    help="seed of the samples (overrides the study file)")
+    mc.add_argument("--block-size", type=int, default=None, metavar="N",
+                    help="designs per task on a cluster (default: about 1 s of work)")
+    mc.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="a Dask scheduler, e.g. tcp://host:8786 (default: run locally)")
+    mc.add_argument("--out", required=True, metavar="FILE",
+                    help="the samples and their results: .nc (netCDF) or .csv")
+    mc.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -299,6 +317,53 @@ def _optimise(args: argparse.Namespace) -> int:
         raise
     sys.stdout.write((result.to_json() if args.json else str(result)) + "\n")
     return 0 if (result.success and result.check.passed) else 1
+
+
+def _montecarlo(args: argparse.Namespace) -> int:
+    from .studies.montecarlo import monte_carlo  # lazy: the studies need xarray
+    from .studies.study_file import load_study
+    from .studies.sweep import write_study
+
+    if os.path.splitext(args.out)[1].lower() not in (".nc", ".csv"):
+        raise ParameterError("--out", args.out, "a file name ending in .nc (netCDF) or .csv")
+    for option, value in (("--samples", args.samples), ("--block-size", args.block_size)):
+        if value is not None:
+            check_int(option, value, minimum=1, maximum=10**8)
+    params, uncertainties, options = load_study(args.study)
+    if args.samples is not None:
+        options["samples"] = args.samples
+    if args.seed is not None:
+        options["seed"] = args.seed
+    if "samples" not in options:
+        raise ParameterError("--samples", None, "a number of samples, here or in the study file")
+    client = None
+    if args.scheduler is not None:
+        try:
+            from dask.distributed import Client
+        except ImportError:
+            raise ParameterError("--scheduler", args.scheduler,
+                                 "a Dask scheduler once dask is installed: pip install "
+                                 "'coach_model[distributed]'") from None
+        try:
+            client = Client(args.scheduler, timeout=10)
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError("--scheduler", args.scheduler,
+                                 f"the address of a running Dask scheduler ({exc})") from None
+    try:
+        result = monte_carlo(params, uncertainties, client=client, block_size=args.block_size,
+                             **options)
+    finally:
+        if client is not None:
+            client.close()
+    try:
+        write_study(result.dataset, args.out)
+    except OSError as exc:
+        raise _WriteError(args.out, exc) from None
+    if args.json:
+        sys.stdout.write(json.dumps(result.summary.to_dict()) + "\n")
+    else:
+        sys.stdout.write(f"wrote {args.out}\n{result.summary}\n")
+    return 0
 
 
 def _report(args: argparse.Namespace) -> int:
@@ -490,6 +555,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         if args.command == "report":
             return _report(args)
+        if args.command == "montecarlo":
+            return _montecarlo(args)
         if args.command == "optimise":
             return _optimise(args)
         if args.command == "sweep":

@@ -25,6 +25,7 @@ from .sensitivity import (
     frequency_sensitivities,
     sensitivity_keys,
 )
+from .study_file import STUDY_KEYS, load_study
 from .sweep import (
     COMFORT_VARIABLES,
     DEFLECTIONS,
@@ -42,6 +43,7 @@ __all__ = [
     "DEFLECTIONS",
     "PLACES",
     "QUANTITIES",
+    "STUDY_KEYS",
     "LogNormal",
     "MonteCarloResult",
     "MonteCarloSummary",
@@ -60,6 +62,7 @@ __all__ = [
     "ei_study",
     "eigenvalue_derivatives",
     "frequency_sensitivities",
+    "load_study",
     "monte_carlo",
     "monte_carlo_summary",
     "parse_vary",
