@@ -43,7 +43,7 @@ def test_main_job_command_runs(tmp_path):
     import subprocess
     import sys
 
-    from coach_model.report import load_cases, example_cases
+    from coach_model.report import example_cases, load_cases
 
     lines = [line.strip() for line in README.splitlines()]
     index = next(i for i, line in enumerate(lines) if line.startswith("Run the main job"))
