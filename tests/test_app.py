@@ -96,6 +96,31 @@ def test_main_bad_port_exit_2_naming_the_option(capsys):
     assert info.value.code == 2
 
 
+def _cli_has_app() -> bool:
+    import contextlib
+    import io
+
+    from coach_model import cli
+
+    try:
+        with contextlib.redirect_stderr(io.StringIO()):
+            cli._parser().parse_args(["app", "--port", "9000"])
+    except SystemExit:
+        return False
+    return True
+
+
+def test_cli_app_command_wired(capsys):
+    """``coach-model app --port 80``: refused by name, status 2 (once cli.py has the command)."""
+    if not _cli_has_app():
+        pytest.skip("coach-model app is not wired into coach_model/cli.py yet")
+    from coach_model import cli
+
+    assert cli.main(["app", "--port", "80"]) == 2
+    err = capsys.readouterr().err
+    assert "port" in err and "80" in err and "1024 < port < 65536" in err
+
+
 # --- serving: Ctrl-C forwarded (a stand-in child), then the real Voilà ----------------------------
 
 class _FakeChild:

@@ -188,13 +188,15 @@ def _move_ei_and_check(page, panel, shots: Path, name: str) -> tuple[float, floa
     one value, one computation. The frequency shown before and after must be the package's own
     for the preset's EI and for a tenth of it (to the 3 decimals printed). Returns both [Hz].
     """
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     text = panel.locator(".widget-html-content", has_text="first body bending:").first
     figure = panel.locator(".js-plotly-plot").first
     figure.locator(".scatterlayer .trace path.js-line").first.wait_for()
     slider = panel.locator(".widget-hslider", has=page.locator("label", has_text="EI")).first
     readout = slider.locator(".widget-readout")
     before_hz, before_curves = _bending_hz(text), _curves(figure)
-    before_readout = readout.inner_text()
+    before_readout = readout.inner_text().strip()
     page.screenshot(path=str(shots / f"{name}_before.png"), full_page=True)
     ei = 5e9  # the preset's EI [N m^2]
     assert float(before_readout) == pytest.approx(ei, rel=1e-3)
@@ -202,8 +204,17 @@ def _move_ei_and_check(page, panel, shots: Path, name: str) -> tuple[float, floa
 
     handle = slider.locator(".noUi-handle")
     handle.scroll_into_view_if_needed()
-    handle.focus()
-    handle.press("Home")
+    moved = "([node, old]) => node.textContent.trim() !== old"
+    for _ in range(3):  # the slider moves in the page first (its readout), then the kernel
+        handle.focus()
+        handle.press("Home")
+        try:
+            page.wait_for_function(moved, arg=[readout.element_handle(), before_readout],
+                                   timeout=5000)
+            break
+        except PlaywrightTimeout:
+            continue
+    assert readout.inner_text() != before_readout, "the EI slider did not move"
     page.wait_for_function(
         "([node, old]) => !node.textContent.includes(old)",
         arg=[text.element_handle(), f"{before_hz:.3f} Hz"], timeout=UPDATE_TIMEOUT * 1000)
@@ -213,6 +224,7 @@ def _move_ei_and_check(page, panel, shots: Path, name: str) -> tuple[float, floa
         arg=[figure.element_handle(), _json(before_curves)], timeout=UPDATE_TIMEOUT * 1000)
     after_hz, after_curves = _bending_hz(text), _curves(figure)
     page.screenshot(path=str(shots / f"{name}_after.png"), full_page=True)
+    panel.screenshot(path=str(shots / f"{name}_panel_after.png"))
 
     assert float(readout.inner_text()) == pytest.approx(ei / 10, rel=1e-3)
     assert after_curves != before_curves
@@ -224,26 +236,31 @@ def _run_all_cells(page) -> None:
     """Run every cell through the command palette (Ctrl+Shift+C, "Run All Cells", Enter).
 
     A key press can be lost while JupyterLab is still settling (focus moved by a starting
-    extension or a notification): the palette is retried three times, then the same command is
-    run through the application object (``--LabApp.expose_app_in_browser``).
+    extension, the palette closed on a blur): an attempt counts only when the kernel is then
+    seen busy or a cell prompt shows ``[*]``. Three attempts, then the same command through the
+    application object (``--LabApp.expose_app_in_browser``).
     """
     from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
+    started = page.locator(".jp-Notebook-ExecutionIndicator[data-status='busy'], "
+                           ".jp-InputPrompt:has-text('[*]')").first
     for _ in range(3):
-        page.locator(".jp-Notebook .jp-Cell").first.click()
-        page.keyboard.press("Escape")  # command mode
-        page.keyboard.press("Control+Shift+C")
-        palette = page.locator(".lm-CommandPalette-input:visible")
         try:
-            palette.wait_for(timeout=5000)
-            palette.fill("Run All Cells")
+            page.locator(".jp-Notebook .jp-Cell").first.click(timeout=10_000)
+            page.keyboard.press("Escape")  # command mode
+            page.keyboard.press("Control+Shift+C")
+            palette = page.locator(".lm-CommandPalette-input:visible")
+            palette.fill("Run All Cells", timeout=5000)
             page.locator(".lm-CommandPalette-item.lm-mod-active:visible",
                          has_text="Run All Cells").wait_for(timeout=5000)
+            palette.press("Enter", timeout=5000)
+            started.wait_for(timeout=10_000)
         except PlaywrightTimeout:
             page.keyboard.press("Escape")
             continue
-        palette.press("Enter")
+        print("Run All Cells: through the command palette")
         return
+    print("Run All Cells: the palette did not take; through window.jupyterapp")
     page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
 
 
@@ -262,9 +279,16 @@ def test_jupyterlab_modes_notebook_slider(tmp_path):
     root.mkdir()
     shutil.copy(NOTEBOOK, root / NOTEBOOK.name)
     port = _free_port()
+    settings = tmp_path / "lab-settings"
+    notification = settings / "@jupyterlab" / "apputils-extension"
+    notification.mkdir(parents=True)
+    # no news or update toast (this network is closed; a toast could take the focus)
+    (notification / "notification.jupyterlab-settings").write_text(
+        '{"fetchNews": "false", "checkForUpdates": false, "doNotDisturbMode": true}')
     env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp_path / "config"),
                JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"),
-               JUPYTERLAB_WORKSPACES_DIR=str(tmp_path / "workspaces"))
+               JUPYTERLAB_WORKSPACES_DIR=str(tmp_path / "workspaces"),
+               JUPYTERLAB_SETTINGS_DIR=str(settings))
     command = [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1",
                f"--port={port}", f"--ServerApp.token={TOKEN}", f"--ServerApp.root_dir={root}",
                "--ServerApp.port_retries=0", "--allow-root", "--LabApp.news_url=None",
@@ -316,6 +340,8 @@ def test_dashboard_app_slider(tmp_path):
             # the comfort panel has its own sliders: untouched, its text stays
             assert comfort.first.inner_text() == comfort_before
             assert page.locator("text=Traceback").count() == 0
+            page.locator(".widget-vbox", has=page.locator("label", has_text="speed")).first \
+                .screenshot(path=str(shots / "dashboard_comfort_panel.png"))
         app.send_signal(signal.SIGINT)  # Ctrl-C: forwarded to Voilà, status 0
         assert app.wait(timeout=20) == 0, _log_tail(log)
     assert 5.0 < before < 30.0 and after < before
