@@ -25,6 +25,8 @@ exit 0 when every report was made, 1 when one could not be, 2 on bad input.
 --out FILE`` runs a Monte Carlo study (:func:`coach_model.studies.monte_carlo`; the study file's
 format in :mod:`coach_model.studies.study_file`), locally or on a Dask cluster, writes the
 samples (``.nc`` or ``.csv``) and prints the failure probabilities.
+``coach-model app [--port P] [--open]`` serves the design dashboard with Voila on 127.0.0.1
+until Ctrl-C (:mod:`coach_model.app`).
 ``coach-model preset [NAME] [--output FILE]`` writes a preset coach as a parameters file.
 
 The tables are those of :mod:`coach_model.tables` (the same the notebooks show).
@@ -208,6 +210,12 @@ def _parser() -> argparse.ArgumentParser:
     mc.add_argument("--out", required=True, metavar="FILE",
                     help="the samples and their results: .nc (netCDF) or .csv")
     mc.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    app = sub.add_parser("app", help="serve the design dashboard (Voila) on 127.0.0.1 until "
+                                     "Ctrl-C")
+    app.add_argument("--port", type=int, default=8866, metavar="P",
+                     help="TCP port, 1025 to 65535 (default: 8866)")
+    app.add_argument("--open", action="store_true",
+                     help="open the page in the default web browser")
     pre = sub.add_parser("preset", help="write a preset coach as a parameters file")
     pre.add_argument("name", nargs="?", default="modern_coach", choices=sorted(PRESETS),
                      help="preset name (default: modern_coach)")
@@ -553,6 +561,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "preset":
             _write_preset(args)
             return 0
+        if args.command == "app":
+            from .app import main as app_main  # lazy: starts Voila
+
+            return app_main(["--port", str(args.port)] + (["--open"] if args.open else []))
         if args.command == "report":
             return _report(args)
         if args.command == "montecarlo":
