@@ -5,7 +5,7 @@ bogies and four axles, after E. Aba's 1994 doctoral thesis (Istanbul Technical U
 the README for the conventions, which :mod:`coach_model.parameters` states once.
 """
 
-from . import comfort, presets, track
+from . import presets, track
 from .design import BendingCheck, check_first_bending
 from .errors import CoachModelError, MissingParameterError, ParameterError
 from .modal import DampedModes, UndampedModes, damped_modes, undamped_modes
@@ -44,3 +44,14 @@ __all__ = [
     "track_run_response",
     "undamped_modes",
 ]
+
+
+def __getattr__(name: str):
+    """``coach_model.comfort`` on first use (PEP 562): its analyses are not needed to import."""
+    if name == "comfort":
+        import importlib
+
+        module = importlib.import_module(".comfort", __name__)
+        globals()[name] = module
+        return module
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

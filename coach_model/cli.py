@@ -48,8 +48,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
-from .comfort.ride import MEASURES, ride_comfort
-from .design import DEFAULT_SPEEDS, DEFAULT_TRACKS, check_first_bending, design_check
+from .design import check_first_bending
 from .errors import CoachModelError, ParameterError
 from .modal import damped_modes, undamped_modes
 from .model import build_model
@@ -124,10 +123,9 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("params", metavar="PARAMS.json", help="coach parameters file (SI units)")
     check.add_argument("--speeds", nargs="+", type=float, metavar="V", default=None,
                        help=f"running speeds [m/s], {MIN_SPEED:g} to {MAX_SPEED:g} (default: "
-                            f"{' '.join(f'{v:g}' for v in DEFAULT_SPEEDS)})")
+                            "44.4)")
     check.add_argument("--track", nargs="+", metavar="NAME", default=None,
-                       help="track spectra (default: "
-                            f"{' '.join(str(t) for t in DEFAULT_TRACKS)})")
+                       help="track spectra (default: german_low)")
     check.add_argument("--body", choices=("beam", "lumped"), default="beam",
                        help="flexible finite-element or rigid car body (default: beam)")
     check.add_argument("--elements", type=int, default=7, metavar="N",
@@ -494,6 +492,8 @@ def _table(result: dict[str, Any]) -> str:
 
 
 def _comfort_result(args: argparse.Namespace) -> dict[str, Any]:
+    from .comfort.ride import MEASURES, ride_comfort
+
     params = CoachParameters.from_json(args.params)
     model = build_model(params, body=args.body, n_elements=args.elements,
                         seat=not args.no_seat)
@@ -574,6 +574,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "check":
+            from .design import DEFAULT_SPEEDS, DEFAULT_TRACKS, design_check
+
             params = CoachParameters.from_json(args.params)
             check = design_check(params, speeds=args.speeds or DEFAULT_SPEEDS,
                                  tracks=args.track or DEFAULT_TRACKS, body=args.body,

@@ -10,17 +10,29 @@
 
 from __future__ import annotations
 
+import importlib
+from typing import Any
+
 from .bending import FIRST_BENDING_MINIMUM_HZ, BendingCheck, check_first_bending
-from .check import (
-    DEFAULT_SPEEDS,
-    DEFAULT_TRACKS,
-    SIGMA_FACTOR,
-    Criterion,
-    DesignCheck,
-    design_check,
-)
-from .limits import DEFAULT_LIMITS, LIMITS, Limit, check_limits
-from .wheel_load import STANDARD_GRAVITY, static_axle_loads, wheel_force_response
+
+#: Where each lazily imported name lives: the full check pulls in the comfort and response
+#: analyses, which ``import coach_model`` (and its first-bending check) does not need.
+_LAZY = {
+    "DEFAULT_SPEEDS": "check", "DEFAULT_TRACKS": "check", "SIGMA_FACTOR": "check",
+    "Criterion": "check", "DesignCheck": "check", "design_check": "check",
+    "DEFAULT_LIMITS": "limits", "LIMITS": "limits", "Limit": "limits", "check_limits": "limits",
+    "STANDARD_GRAVITY": "wheel_load", "static_axle_loads": "wheel_load",
+    "wheel_force_response": "wheel_load",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """Import the check, limits and wheel-load names on first use (PEP 562)."""
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "DEFAULT_LIMITS",
