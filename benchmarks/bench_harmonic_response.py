@@ -53,7 +53,7 @@ STEP = 1e-3  # [s]
 AMPLITUDE = 0.02  # [m], the thesis's examples
 ROUNDS = 15
 CASES = {
-    "in phase, 2 Hz": {"frequency_hz": 2.0},
+    "in phase, 2 Hz": {"frequency_hz": 2.0, "in_phase": True},
     "travelling, 25 m at 50 m/s": {"wavelength": 25.0, "speed": 50.0},
 }
 
@@ -136,7 +136,7 @@ def fast_contenders(model, modes, t, system, kind) -> tuple[dict, object]:
     return {
         "closed": lambda: harmonic_response(model, t, amplitude=AMPLITUDE, modes=modes, **kind),
         "time": lambda: time_response(model, t, u, modes=modes),
-        "time2": lambda: time_response(model, t, u, ud, modes=modes),
+        "time2": lambda: time_response(model, t, u, track_velocity=ud, modes=modes),
         "control": lambda: control.forced_response(system, t, inputs),
     }, closed
 
