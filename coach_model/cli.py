@@ -222,52 +222,43 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _track_option(name: str) -> Any:
+    """The spectrum named by a --track option, else ParameterError("--track")."""
+    try:
+        return track_spectrum(name)
+    except ParameterError as exc:
+        raise ParameterError("--track", name, exc.allowed) from None
+
+
+def _as_list(value: Any) -> list[Any]:
+    if value is None:
+        return []
+    return list(value) if isinstance(value, list) else [value]
+
+
 def _check_options(args: argparse.Namespace) -> None:
     """Check the options by the names the user typed, before any file is read."""
-    if args.command in ("modes", "ride", "comfort"):
-        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
+    if hasattr(args, "elements"):
+        most = MAX_ELEMENTS // 2 if args.command == "check" else MAX_ELEMENTS  # check doubles it
+        check_int("--elements", args.elements, minimum=1, maximum=most)
+    for option in ("speed", "speeds"):
+        for v in _as_list(getattr(args, option, None)):
+            check_speed(v, name=f"--{option}")
+    spectra = [_track_option(name) for name in _as_list(getattr(args, "track", None))]
+    if args.command in ("ride", "comfort"):
+        args.spectrum = spectra[0]
     if args.command == "optimise":
-        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
         args.variables = dict(_vary(text) for text in args.vary)
         args.constraints = _constraints(args)
-        for v in args.speed or ():
-            check_speed(v, name="--speed")
-        for name in args.track or ():
-            try:
-                track_spectrum(name)
-            except ParameterError as exc:
-                raise ParameterError("--track", name, exc.allowed) from None
     if args.command == "sweep":
         from .studies.sweep import parse_vary  # lazy: the studies need xarray
 
-        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS)
-        if args.speed is not None:
-            check_speed(args.speed, name="--speed")
-        try:
-            track_spectrum(args.track)
-        except ParameterError as exc:
-            raise ParameterError("--track", args.track, exc.allowed) from None
         if os.path.splitext(args.out)[1].lower() not in (".nc", ".csv"):
             raise ParameterError("--out", args.out, "a file name ending in .nc (netCDF) or .csv")
         try:
             args.variations = dict(parse_vary(text) for text in args.vary)
         except ParameterError as exc:
             raise ParameterError("--vary", exc.value, exc.allowed) from None
-    if args.command == "check":
-        check_int("--elements", args.elements, minimum=1, maximum=MAX_ELEMENTS // 2)
-        for v in args.speeds or ():
-            check_speed(v, name="--speeds")
-        for name in args.track or ():
-            try:
-                track_spectrum(name)
-            except ParameterError as exc:
-                raise ParameterError("--track", name, exc.allowed) from None
-    if args.command in ("ride", "comfort"):
-        check_speed(args.speed, name="--speed")
-        try:
-            args.spectrum = track_spectrum(args.track)
-        except ParameterError as exc:
-            raise ParameterError("--track", args.track, exc.allowed) from None
 
 
 def _vary(text: str) -> tuple[str, tuple[float, float]]:
