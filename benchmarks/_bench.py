@@ -20,19 +20,35 @@ from threadpoolctl import threadpool_info
 PINNED_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
-def interleaved_medians(contenders: dict[str, Callable[[], object]], rounds: int
-                        ) -> dict[str, float]:
-    """Median wall time [ms] of each contender, timed in turn round after round (after one
-    warm-up call each), so that a changing machine load falls on all alike."""
-    times: dict[str, list[float]] = {name: [] for name in contenders}
+def interleaved_times(contenders: dict[str, Callable[[], object]], rounds: int, *,
+                      calls_per_round: int = 1) -> dict[str, list[list[float]]]:
+    """Wall times [ms] of each contender, timed in turn round after round (after one warm-up
+    call each), so that a changing machine load falls on all alike.
+
+    With ``calls_per_round = k`` each contender runs k times in a row in every round; the result
+    holds, per contender, one list of k times per round (the first of each list is the call
+    made right after the previous contender's).
+    """
+    times: dict[str, list[list[float]]] = {name: [] for name in contenders}
     for func in contenders.values():
         func()
     for _ in range(rounds):
         for name, func in contenders.items():
-            start = time.perf_counter()
-            func()
-            times[name].append(time.perf_counter() - start)
-    return {name: 1e3 * statistics.median(values) for name, values in times.items()}
+            block = []
+            for _ in range(calls_per_round):
+                start = time.perf_counter()
+                func()
+                block.append(1e3 * (time.perf_counter() - start))
+            times[name].append(block)
+    return times
+
+
+def interleaved_medians(contenders: dict[str, Callable[[], object]], rounds: int, *,
+                        calls_per_round: int = 1) -> dict[str, float]:
+    """Median wall time [ms] of each contender over every call of :func:`interleaved_times`."""
+    times = interleaved_times(contenders, rounds, calls_per_round=calls_per_round)
+    return {name: statistics.median(t for block in blocks for t in block)
+            for name, blocks in times.items()}
 
 
 def blas_threads() -> str:

@@ -5,8 +5,14 @@ system: state ``q = [z, z']``, inputs the track profile and its rate under the f
 (8 inputs), the five outputs as ``y = C q + D [u; u']``; its (5 x 8) FRFs are then combined
 with the axle delays ``exp(-j w tau_i)`` and ``(Ku + j w Cu)`` into the same five transfer
 functions. Timed: the whole call (python-control: building the system and its response; ours:
-with the modes computed inside, and with precomputed modes), in interleaved rounds (every
-contender once per round) so that a drifting machine load falls on all alike; medians.
+with the modes computed inside, and with precomputed modes), in interleaved rounds so that a
+drifting machine load falls on all alike; medians over every call.
+
+Each round runs every contender 5 times in a row (as a slider or a loop over designs calls it),
+not once: python-control's call runs multi-threaded BLAS, whose worker threads keep spinning on
+both cores for a while after it returns and slow whatever runs next on this 2-core machine. Run
+once per round, our call would always be the one right after python-control's and pay for its
+threads; the median of those first calls is printed too, so that the effect stays visible.
 
 The headline columns are measured as a user runs it: the environment as it is, BLAS threads as
 numpy leaves them (nothing pinned by this script). The "pinned" columns, beside them and labelled,
@@ -21,10 +27,11 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
+import statistics
 
 import control
 import numpy as np
-from _bench import blas_threads, interleaved_medians, pinned_medians
+from _bench import blas_threads, interleaved_times, pinned_medians
 
 from coach_model import build_model, damped_modes, presets
 from coach_model.modal import state_matrix
@@ -36,6 +43,7 @@ NAMES = ["body_acceleration@0", "body_acceleration@12.5", "body_acceleration@25"
          "seat_acceleration", "secondary_deflection_1"]
 FREQUENCIES_HZ = np.linspace(0.1, 100.0, 2000)
 ROUNDS = 15
+CALLS = 5  # calls of each contender in a row per round
 # all axles in phase: ``in_phase=True`` where the API has it, else ``speed=None``
 IN_PHASE = ({"in_phase": True}
             if "in_phase" in inspect.signature(frequency_response).parameters else {})
@@ -75,14 +83,23 @@ def peer(model):
 
 
 def measure(model, modes) -> dict[str, float]:
-    """Median [ms] of each row, in this process's environment."""
-    return interleaved_medians({
+    """Median [ms] of each row, in this process's environment.
+
+    Every round runs each contender ``CALLS`` times in a row; the medians are over all calls.
+    ``"ours_first"`` is the median of the first call of each of our blocks, the one made right
+    after python-control's (whose BLAS worker threads are then still spinning on both cores).
+    """
+    times = interleaved_times({
         "peer": lambda: peer(model),
         "ours": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, speed=SPEED),
         "reuse": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, speed=SPEED,
                                             modes=modes),
         "phase": lambda: frequency_response(model, FREQUENCIES_HZ, outputs=NAMES, **IN_PHASE),
-    }, ROUNDS)
+    }, ROUNDS, calls_per_round=CALLS)
+    medians = {name: statistics.median(t for block in blocks for t in block)
+               for name, blocks in times.items()}
+    medians["ours_first"] = statistics.median(block[0] for block in times["ours"])
+    return medians
 
 
 def main() -> None:
@@ -106,7 +123,7 @@ def main() -> None:
     pinned = None if args.no_pinned else pinned_medians(__file__)
     print(f"frequency response: {model.n_dof}-DOF beam coach, {FREQUENCIES_HZ.size} "
           f"frequencies, {len(NAMES)} outputs, speed {SPEED} m/s; medians of {ROUNDS} "
-          f"interleaved rounds")
+          f"interleaved rounds of {CALLS} calls of each")
     print(f"default: environment as is, BLAS threads {threads}")
     if pinned:
         print(f"pinned: OPENBLAS_NUM_THREADS=1, separate process run after (BLAS threads "
@@ -122,6 +139,9 @@ def main() -> None:
         if pinned:
             line += f"{pinned[key]:>13.3f}{pinned['peer'] / pinned[key]:>9.1f}x"
         print(line)
+    first = (f"{t['ours_first']:.3f} ms"
+             + (f" (pinned {pinned['ours_first']:.3f} ms)" if pinned else ""))
+    print(f"first call of each of our blocks (right after python-control's): {first}")
     print(f"agreement with python-control, per output (max error / peak): "
           f"{', '.join(f'{e:.1e}' for e in error)}")
 

@@ -18,8 +18,10 @@ import numpy as np
 import pytest
 
 from coach_model import build_model, damped_modes, presets
+from coach_model.constants import TWO_PI
 from coach_model.errors import ParameterError
 from coach_model.response import output_set
+from coach_model.response._common import phase_factors
 from coach_model.response.frequency import (
     FrequencyResponse,
     frequency_response,
@@ -119,7 +121,10 @@ def test_units_names_and_reuse_of_modes(beam_model):
     a = frequency_response(beam_model, f, outputs=OUTPUTS, speed=40.0)
     b = frequency_response(beam_model, f, outputs=output_set(beam_model, OUTPUTS), speed=40.0,
                            modes=modes)
-    np.testing.assert_array_equal(a.values, b.values)
+    # Modes computed inside take the raw eigensystem and one solve, precomputed modes their
+    # left eigenvectors: the same sum to rounding, not bit for bit.
+    scale = np.max(np.abs(a.values), axis=0)
+    assert np.all(np.max(np.abs(a.values - b.values), axis=0) <= 1e-11 * scale)
     assert a.names == tuple(OUTPUTS)
     assert a.units[0] == "m/m" and a.units[1] == "(m/s^2)/m" and a.units[6] == "(rad/s)/m"
     force = frequency_response(beam_model, f, outputs=["seat_acceleration"], input="force",
@@ -331,3 +336,18 @@ def test_other_bad_arguments(lumped_model, beam_model, preset):
     rigid = build_model(preset.replace(contact_stiffness=None), body="lumped")
     with pytest.raises(ParameterError):
         frequency_response(rigid, [1.0], outputs=["contact_deflection_1"], in_phase=True)
+
+
+@pytest.mark.parametrize("speed", [1.0, 30.0, 150.0])
+def test_axle_phase_factors_by_reduced_angles(beam_model, speed):
+    """cos/sin of the angle reduced in whole turns against the complex exponential, up to
+    angles of a few thousand radians (1 m/s, 200 Hz, 20 m between the outer axles)."""
+    omega = TWO_PI * np.linspace(0.0, 200.0, 4001)
+    x = np.asarray(beam_model.axle_positions)
+    delays = (x - x[0]) / speed
+    expected = np.exp(-1j * np.outer(omega, delays))
+    got = phase_factors(omega, delays)
+    assert got.shape == expected.shape
+    # the angle itself is known to eps * angle only: compare at that level
+    angle = np.outer(omega, delays)
+    assert np.all(np.abs(got - expected) <= 4e-16 * (1.0 + angle))

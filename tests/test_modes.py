@@ -17,6 +17,7 @@ from conftest import (
 
 from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.modal import state_matrix
+from coach_model.modal.modes import state_eigensystem, state_matrix_and_solve
 from coach_model.model import assemble_uniform_beam
 
 
@@ -389,6 +390,28 @@ def test_damped_eigenvalues_against_an_independent_linearisation(beam_model, pre
     assert got.size == 2 * n
     for value in got:
         assert np.min(np.abs(expected - value)) <= 1e-7 * abs(value)
+
+
+def test_state_eigensystem_solves_the_equation_of_motion(beam_model, preset_damped):
+    """The raw eigensystem the responses use: every pair satisfies (l^2 M + l C + K) z = 0,
+    the upper half of each vector is its displacement and the lower its velocity, and its
+    eigenvalues are those of damped_modes (whose vectors differ only within degenerate pairs)."""
+    A, solved = state_matrix_and_solve(beam_model, beam_model.track_displacement_input)
+    np.testing.assert_allclose(A, state_matrix(beam_model), rtol=0, atol=1e-12 * np.abs(A).max())
+    np.testing.assert_allclose(beam_model.M @ solved, beam_model.track_displacement_input,
+                               atol=1e-9 * np.abs(beam_model.track_displacement_input).max())
+    lam, V, real = state_eigensystem(beam_model, state=A)
+    n = beam_model.n_dof
+    M, C, K = beam_model.M, beam_model.C, beam_model.K
+    for k in range(2 * n):
+        z = V[:n, k]
+        residual = (lam[k] ** 2 * M + lam[k] * C + K) @ z
+        size = (abs(lam[k]) ** 2 * np.abs(M) + abs(lam[k]) * np.abs(C) + np.abs(K)) @ np.abs(z)
+        assert np.all(np.abs(residual) <= 1e-9 * size.max())
+        np.testing.assert_allclose(V[n:, k], lam[k] * z, atol=1e-10 * np.abs(V[:, k]).max())
+    np.testing.assert_array_equal(lam, preset_damped.eigenvalues)
+    assert np.all(lam[real].imag == 0.0)
+    assert np.linalg.cond(V) < 1e8  # a complete basis: the responses solve with it
 
 
 def test_damped_mode_bookkeeping(beam_model, preset_damped):

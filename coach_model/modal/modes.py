@@ -476,13 +476,69 @@ def state_matrix(model: CoachModel) -> NDArray[np.float64]:
     -------
     ndarray, shape (2n, 2n)
     """
+    return state_matrix_and_solve(model, np.zeros((model.n_dof, 0)))[0]
+
+
+def state_matrix_and_solve(model: CoachModel, rhs: NDArray[np.float64]
+                           ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The state matrix and ``M^-1 rhs``, from one Cholesky factorisation and one solve.
+
+    Parameters
+    ----------
+    model : CoachModel
+    rhs : ndarray, shape (n, k)
+        Generalised forces (e.g. the track input matrices).
+
+    Returns
+    -------
+    A : ndarray, shape (2n, 2n)
+        As :func:`state_matrix`.
+    solved : ndarray, shape (n, k)
+        ``M^-1 rhs``.
+    """
     n = model.n_dof
     factor = scipy.linalg.cho_factor(model.M, check_finite=False)
+    solved = scipy.linalg.cho_solve(factor, np.hstack([model.K, model.C, rhs]),
+                                    check_finite=False)
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
-    A[n:, :n] = -scipy.linalg.cho_solve(factor, model.K, check_finite=False)
-    A[n:, n:] = -scipy.linalg.cho_solve(factor, model.C, check_finite=False)
-    return A
+    np.negative(solved[:, :2 * n], out=A[n:])
+    return A, solved[:, 2 * n:]
+
+
+def state_eigensystem(model: CoachModel, *, state: NDArray[np.float64] | None = None
+                      ) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.bool_]]:
+    """Eigenvalues and right eigenvectors of the state matrix, in the order of the modes.
+
+    The raw material of :func:`damped_modes`, without its reproducible basis of degenerate
+    eigenspaces: a response summed over every pole does not depend on that basis, so the
+    responses computing their own modes take these directly (they skip the basis's cost).
+
+    Parameters
+    ----------
+    model : CoachModel
+    state : ndarray, shape (2n, 2n), optional
+        ``state_matrix(model)`` when the caller has it already (it is not checked).
+
+    Returns
+    -------
+    eigenvalues : ndarray of complex, shape (2n,)
+        Sorted by magnitude, then by decreasing imaginary part (the upper member of each
+        conjugate pair first); those with ``|Im| <= 1e-10 |lambda|`` made exactly real [1/s].
+    vectors : ndarray of complex, shape (2n, 2n)
+        Right eigenvectors as columns, in the same order (unit 2-norm, as LAPACK returns them).
+    real : ndarray of bool, shape (2n,)
+        Which eigenvalues are real.
+    """
+    eigenvalues, vectors = np.linalg.eig(state_matrix(model) if state is None else state)
+    magnitude = np.abs(eigenvalues)
+    order = np.lexsort((-eigenvalues.imag, magnitude))
+    eigenvalues = eigenvalues[order]
+    vectors = vectors[:, order]
+    scale = np.maximum(magnitude[order], np.finfo(float).tiny)
+    real = np.abs(eigenvalues.imag) <= 1e-10 * scale
+    eigenvalues[real] = eigenvalues[real].real
+    return eigenvalues, vectors, real
 
 
 def damped_modes(model: CoachModel) -> DampedModes:
@@ -497,14 +553,7 @@ def damped_modes(model: CoachModel) -> DampedModes:
     -------
     DampedModes
     """
-    eigenvalues, vectors = np.linalg.eig(state_matrix(model))
-    magnitude = np.abs(eigenvalues)
-    order = np.lexsort((-eigenvalues.imag, magnitude))
-    eigenvalues = eigenvalues[order]
-    vectors = vectors[:, order]
-    scale = np.maximum(magnitude[order], np.finfo(float).tiny)
-    real = np.abs(eigenvalues.imag) <= 1e-10 * scale
-    eigenvalues[real] = eigenvalues[real].real
+    eigenvalues, vectors, real = state_eigensystem(model)
     # Degenerate complex pairs: a reproducible basis for the upper member of each conjugate
     # pair, and its conjugate for the lower (numpy.linalg.eig returns exact conjugates).
     upper = np.flatnonzero(eigenvalues.imag > 0)

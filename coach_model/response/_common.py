@@ -13,6 +13,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import TWO_PI
 from ..errors import ParameterError
 from ..modal.modes import DampedModes, UndampedModes, modes_of
 from ..model.assembly import CoachModel
@@ -193,6 +194,25 @@ def derivative_powers(s: NDArray[np.complex128], derivatives: NDArray[np.intp]
     for _ in range(int(derivatives.max(initial=0))):
         table.append(table[-1] * s)
     return np.stack(table, axis=1)[:, derivatives]
+
+
+def phase_factors(omega: NDArray[np.float64], delays: NDArray[np.float64]
+                  ) -> NDArray[np.complex128]:
+    """The axle delay factors ``exp(-j omega tau_i)``, shape (n_freq, 4).
+
+    By a cosine and a sine of the angle reduced to [-pi, pi] in whole turns first (the cosine
+    of a large argument costs several times that of a small one; the reduction in turns,
+    ``f tau - round(f tau)``, is exact to rounding).
+    """
+    turns = np.multiply.outer(np.asarray(omega, dtype=float) / TWO_PI,
+                              np.asarray(delays, dtype=float))
+    turns -= np.rint(turns)
+    angle = np.multiply(turns, TWO_PI, out=turns)
+    phase = np.empty(angle.shape, dtype=complex)
+    np.cos(angle, out=phase.real)
+    np.sin(angle, out=phase.imag)
+    np.negative(phase.imag, out=phase.imag)
+    return phase
 
 
 def mass_solve(model: CoachModel, damped: bool) -> dict[str, NDArray[np.float64]]:

@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._threads import model_dofs, small_blas
 from ..constants import TWO_PI
 from ..errors import ParameterError
-from ..modal.modes import DampedModes
+from ..modal.modes import DampedModes, state_eigensystem, state_matrix_and_solve
 from ..model.assembly import CoachModel
 from ..validation import check_bool
 from ._common import (
@@ -62,6 +62,7 @@ from ._common import (
     check_model,
     delays_and_speed,
     derivative_powers,
+    phase_factors,
     resolve_outputs,
     select_modes,
 )
@@ -228,29 +229,28 @@ class PoleExpansion:
                 out[block] = np.matmul(self.right, modal) + self.track
             out *= powers[:, :, None]
             return out
+        # The drive of every pole, sum_i phase_i (input_u[p, i] + s input_v[p, i]), is one
+        # product of [phase, s phase] (n_freq x 8) with [input_u; input_v]: scaling the 4
+        # phases by s costs far less than scaling the n_p modal drives. Then one division
+        # by (s - pole) and one product with the right vectors; blocks of frequencies, into
+        # reused buffers (fresh temporaries cost more than the arithmetic).
         out = np.empty((s.size, n_out), dtype=complex)
         right_t = np.ascontiguousarray(self.right.T)
-        input_u_t = np.ascontiguousarray(self.input_u.T)
-        input_v_t = np.ascontiguousarray(self.input_v.T)
-        phase = np.ascontiguousarray(phase, dtype=complex)
+        inputs = np.ascontiguousarray(np.vstack([self.input_u.T, self.input_v.T]))
+        phase = np.asarray(phase, dtype=complex)
+        drive = np.empty((s.size, 8), dtype=complex)
+        drive[:, :4] = phase
+        np.multiply(phase, s[:, None], out=drive[:, 4:])
         n_p = self.poles.size
-        g_buffer = np.empty((BLOCK, n_p), dtype=complex)
         b_buffer = np.empty((BLOCK, n_p), dtype=complex)
-        c_buffer = np.empty((BLOCK, n_p), dtype=complex)
+        g_buffer = np.empty((BLOCK, n_p), dtype=complex)
         for k in range(0, s.size, BLOCK):
             size = min(BLOCK, s.size - k)
-            sb = s[k:k + size, None]
-            phase_block = phase[k:k + size]
-            g, b, c = g_buffer[:size], b_buffer[:size], c_buffer[:size]
-            # in place, into reused buffers: fresh temporaries cost more than the arithmetic
-            np.subtract(sb, self.poles, out=g)
-            np.divide(1.0, g, out=g)
-            np.matmul(phase_block, input_u_t, out=b)  # two small products beat one of twice
-            np.matmul(phase_block, input_v_t, out=c)  # the size (BLAS threading threshold)
-            np.multiply(c, sb, out=c)
-            np.add(b, c, out=b)
-            np.multiply(g, b, out=g)
-            np.matmul(g, right_t, out=out[k:k + size])
+            b, g = b_buffer[:size], g_buffer[:size]
+            np.subtract(s[k:k + size, None], self.poles, out=g)
+            np.matmul(drive[k:k + size], inputs, out=b)
+            np.divide(b, g, out=b)
+            np.matmul(b, right_t, out=out[k:k + size])
         out += phase @ self.track.T
         out *= powers
         return out
@@ -304,16 +304,23 @@ class PoleExpansion:
         return (self.right * powers)[:, :, None] * (self.input_u + p[:, None] * self.input_v)[None]
 
 
-def state_expansion(model: CoachModel, outputs: OutputSet, modes: DampedModes,
+def state_expansion(model: CoachModel, outputs: OutputSet, modes: DampedModes | None,
                     input: str = "track") -> PoleExpansion:
     """The pole expansion of ``outputs`` from the damped (complex) modes of ``model``.
+
+    With precomputed modes the modal inputs come from their (cached) left eigenvectors. With
+    ``modes=None`` the eigensystem is computed here (:func:`coach_model.modal.modes.
+    state_eigensystem`: the same poles as :func:`coach_model.damped_modes`, without the
+    reproducible basis of its degenerate eigenspaces, which the sum over every pole does not
+    depend on) and the modal inputs are one linear solve ``V x = [0; M^-1 F]`` for the 8 drive
+    columns, not the inverse of ``V``.
 
     Parameters
     ----------
     model : CoachModel
     outputs : OutputSet
-    modes : DampedModes
-        ``coach_model.damped_modes(model)``.
+    modes : DampedModes or None
+        ``coach_model.damped_modes(model)``, or None to compute the eigensystem here.
     input : {"track", "force"}
         Track profile under each axle [m] or unit wheel-rail forces [N]
         (:func:`wheel_force_input`).
@@ -331,12 +338,20 @@ def state_expansion(model: CoachModel, outputs: OutputSet, modes: DampedModes,
         drive_u = np.asarray(model.track_displacement_input)
         drive_v = np.asarray(model.track_velocity_input)
         track = np.asarray(outputs.track_weights, dtype=float)
-    factor = scipy.linalg.cho_factor(model.M, check_finite=False)
-    accel = scipy.linalg.cho_solve(factor, np.hstack([drive_u, drive_v]), check_finite=False)
-    left_lower = modes.left_shapes[:, n:]  # only the velocity rows of B are non-zero
-    modal = left_lower @ accel
-    right = outputs.dof_weights @ modes.state_shapes[:n]
-    return PoleExpansion(poles=np.asarray(modes.eigenvalues), right=right,
+    drive = np.hstack([drive_u, drive_v])
+    if modes is None:
+        state, accel = state_matrix_and_solve(model, drive)
+        poles, vectors, _ = state_eigensystem(model, state=state)
+        rhs = np.zeros((2 * n, 8), dtype=complex)
+        rhs[n:] = accel  # only the velocity rows of B are non-zero
+        modal = np.linalg.solve(vectors, rhs)
+    else:
+        factor = scipy.linalg.cho_factor(model.M, check_finite=False)
+        accel = scipy.linalg.cho_solve(factor, drive, check_finite=False)
+        poles, vectors = np.asarray(modes.eigenvalues), modes.state_shapes
+        modal = modes.left_shapes[:, n:] @ accel  # only the velocity rows of B are non-zero
+    right = outputs.dof_weights @ vectors[:n]
+    return PoleExpansion(poles=poles, right=right,
                          input_u=modal[:, :4], input_v=modal[:, 4:], track=track,
                          derivatives=np.asarray(outputs.derivatives))
 
@@ -411,9 +426,10 @@ def frequency_response(model: CoachModel, frequencies_hz: ArrayLike, *,
     per_axle = check_bool("per_axle", per_axle)
     kind = check_input(input)
     out = resolve_outputs(model, outputs)
-    expansion = state_expansion(model, out, select_modes(model, modes, damped=True), kind)
+    damped = None if modes is None else select_modes(model, modes, damped=True)
+    expansion = state_expansion(model, out, damped, kind)
     omega = TWO_PI * f
-    phase = np.exp(-1j * np.outer(omega, delays))
+    phase = phase_factors(omega, delays)
     receptances = None
     if per_axle:
         receptances = expansion.evaluate(omega, None)

@@ -79,6 +79,7 @@ from ._common import (
     check_model,
     delays_and_speed,
     derivative_powers,
+    phase_factors,
     resolve_outputs,
     select_modes,
 )
@@ -526,7 +527,7 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: float,
 
     coupling: float | None = None
     if method == "exact":
-        damped = select_modes(model, modes, damped=True)
+        damped = None if modes is None else select_modes(model, modes, damped=True)
         expansion = state_expansion(model, out, damped, "force" if force else "track")
         evaluator = expansion.evaluate
         poles = expansion.poles
@@ -568,7 +569,7 @@ def random_response(model: CoachModel, spectrum: TrackSpectrum, *, speed: float,
         H = evaluator(omega, None)
         psd = np.sum(np.abs(H) ** 2, axis=2) * s_input[:, None]
     else:
-        phase = np.exp(-1j * np.outer(omega, delays))
+        phase = phase_factors(omega, delays)
         psd = np.abs(evaluator(omega, phase)) ** 2 * s_input[:, None]
 
     if white:
