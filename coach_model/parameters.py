@@ -198,18 +198,23 @@ class CoachParameters:
                                         strict=False)
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            meta = f.metadata
-            if value is None and meta["nullable"]:
+        self._validate(None)
+
+    def _validate(self, names: set[str] | None) -> None:
+        """Check the fields ``names`` (None: all) one by one, then every cross-field rule."""
+        for name, bounds, nullable in _field_checks():
+            if names is not None and name not in names:
+                continue
+            value = getattr(self, name)
+            if value is None and nullable:
                 continue
             try:
-                number = real_number(f.name, value, **_bounds(meta))
+                number = real_number(name, value, **bounds)
             except ParameterError as exc:
-                if not meta["nullable"]:
+                if not nullable:
                     raise
-                raise ParameterError(f.name, value, f"{exc.allowed} or null") from None
-            object.__setattr__(self, f.name, number)
+                raise ParameterError(name, value, f"{exc.allowed} or null") from None
+            object.__setattr__(self, name, number)
         self._check_contact_damping()
         self._check_geometry()
         self._check_compression()
@@ -315,10 +320,24 @@ class CoachParameters:
             wheel-rail damper with the spring, as :func:`coach_model.presets.modern_coach` does;
             an explicit damping value with a rigid contact is still refused.
         """
-        merged = {**self.to_dict(), **changes}
+        names = _fields_by_name()
+        for key in changes:
+            if key not in names:
+                raise ParameterError(key, changes[key],
+                                     f"unknown key; the known keys are: {', '.join(names)}")
+        changed = dict(changes)
         if (changes.get("contact_stiffness", 0.0) is None and "contact_damping" not in changes):
-            merged["contact_damping"] = None
-        return self.from_dict(merged)
+            changed["contact_damping"] = None
+        # Only the changed fields are checked one by one (the others were, when ``self`` was
+        # made); the rules across fields are all checked again. The result is the same object
+        # ``from_dict({**self.to_dict(), **changes})`` makes, at a fraction of the cost (a
+        # sweep makes one per design).
+        new = object.__new__(CoachParameters)
+        for name in names:
+            object.__setattr__(new, name, changed[name] if name in changed else
+                               getattr(self, name))
+        new._validate(set(changed))
+        return new
 
     def to_dict(self) -> dict[str, float | None]:
         """The parameters as a flat dict keyed like the JSON file (SI units).
@@ -328,7 +347,7 @@ class CoachParameters:
         dict
             ``{key: value}`` for every parameter, optional ones included.
         """
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return {name: getattr(self, name) for name in _fields_by_name()}
 
     @classmethod
     def from_dict(cls, data: Any) -> CoachParameters:
@@ -407,11 +426,24 @@ def _unique_keys(path: str, pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return out
 
 
+@functools.lru_cache(maxsize=1)
+def _field_checks() -> tuple[tuple[str, dict[str, Any], bool], ...]:
+    """``(name, real_number bounds, nullable)`` of every field, in field order (built once)."""
+    return tuple((f.name, _bounds(f.metadata), bool(f.metadata["nullable"]))
+                 for f in dataclasses.fields(CoachParameters))
+
+
+@functools.lru_cache(maxsize=1)
+def _fields_by_name() -> dict[str, dataclasses.Field]:
+    """The dataclass fields by name (built once; not to be mutated)."""
+    return {f.name: f for f in dataclasses.fields(CoachParameters)}
+
+
 _dataclass_init = CoachParameters.__init__
 
 
 def _checked_init(self: CoachParameters, **kwargs: Any) -> None:
-    names = {f.name: f for f in dataclasses.fields(CoachParameters)}
+    names = _fields_by_name()
     for key in kwargs:
         if key not in names:
             raise ParameterError(key, kwargs[key],

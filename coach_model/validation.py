@@ -100,23 +100,26 @@ def real_number(key: str, value: object, *, unit: str, positive: bool = False,
     >>> real_number("ratio", np.float32(0.5), unit="-", minimum=0.0, maximum=1.0)
     0.5
     """
-    allowed = (f"a finite real number"
-               f"{_range_text(key, positive=positive, minimum=minimum, maximum=maximum)} "
-               f"[{unit}]")
+    def refused() -> ParameterError:  # the message is worded only when it is needed
+        allowed = (f"a finite real number"
+                   f"{_range_text(key, positive=positive, minimum=minimum, maximum=maximum)} "
+                   f"[{unit}]")
+        return ParameterError(key, value, allowed)
+
     if _is_bool(value) or not isinstance(value, _REAL):
-        raise ParameterError(key, value, allowed)
+        raise refused()
     try:
         number = float(value)
     except OverflowError:  # an int beyond the float range
-        raise ParameterError(key, value, allowed) from None
+        raise refused() from None
     if not math.isfinite(number):
-        raise ParameterError(key, value, allowed)
+        raise refused()
     if positive and not number > 0.0:
-        raise ParameterError(key, value, allowed)
+        raise refused()
     if minimum is not None and not number >= minimum:
-        raise ParameterError(key, value, allowed)
+        raise refused()
     if maximum is not None and not number <= maximum:
-        raise ParameterError(key, value, allowed)
+        raise refused()
     return number
 
 

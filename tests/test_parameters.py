@@ -125,6 +125,40 @@ def test_replace_changes_one_key_and_validates():
         coach.replace(bogie_mass=-1.0)
 
 
+@pytest.mark.parametrize("changes", [
+    {"secondary_stiffness": 9e5, "primary_damping": np.float64(1.2e4)},
+    {"body_length": 26, "seat_position": 13.0},
+    {"contact_stiffness": None},
+    {"axial_force": -1e5, "crosswind_added_mass": 30.0},
+    {"body_pitch_inertia": 1.5e6},
+])
+def test_replace_makes_what_a_new_object_makes(changes):
+    """replace() checks only the changed fields one by one: it must give the very object that
+    from_dict of the merged values gives (numpy scalars and ints turned into floats too)."""
+    coach = presets.modern_coach()
+    merged = {**coach.to_dict(), **changes}
+    if changes.get("contact_stiffness", 0.0) is None:
+        merged["contact_damping"] = None
+    other = coach.replace(**changes)
+    assert other == CoachParameters.from_dict(merged)
+    assert all(type(v) is float or v is None for v in other.to_dict().values())
+
+
+@pytest.mark.parametrize(("changes", "key"), [
+    ({"secondary_stiffness": -1.0}, "secondary_stiffness"),
+    ({"secondary_stiffness": float("nan")}, "secondary_stiffness"),
+    ({"seat_mass": True}, "seat_mass"),
+    ({"bogie_spacing": 24.9, "wheelbase": 3.0}, "wheelbase"),  # outer axles off the body
+    ({"body_length": 18.0}, "bogie_spacing"),  # a rule across fields, unchanged key named
+    ({"no_such_key": 1.0}, "no_such_key"),
+    ({"contact_stiffness": None, "contact_damping": 5e4}, "contact_damping"),
+])
+def test_replace_refuses_by_name(changes, key):
+    with pytest.raises(ParameterError) as info:
+        presets.modern_coach().replace(**changes)
+    assert info.value.key == key
+
+
 # -- derived quantities (from their definitions) ------------------------------------------------
 def test_derived_quantities():
     c = presets.modern_coach(crosswind_added_mass=40.0, body_section_rotary_inertia=500.0)

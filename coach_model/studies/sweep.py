@@ -338,14 +338,15 @@ def _build(params: CoachParameters, plan: _Plan, body: str, n_elements: int, sea
     designs: list[CoachParameters] = []
     models: list[CoachModel] = []
     for d, changes in enumerate(plan.designs):
-        where = _describe(plan.coords_of_design(d))
         try:
             p = params.replace(**changes) if changes else params
             model = build_model(p, body=body, n_elements=n_elements, seat=seat)  # type: ignore
         except ParameterError as exc:
+            where = _describe(plan.coords_of_design(d))
             raise ParameterError(exc.key, exc.value,
                                  f"{exc.allowed} (in the sweep's design {where})") from None
         if designs and p.rigid_contact != designs[0].rigid_contact:
+            where = _describe(plan.coords_of_design(d))
             raise ParameterError("contact_stiffness", p.contact_stiffness,
                                  "the same kind of contact (elastic or rigid) in every design "
                                  f"of a sweep: the designs must share their DOFs (design "
