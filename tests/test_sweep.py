@@ -18,10 +18,12 @@ from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.comfort import ride_comfort
 from coach_model.comfort.ride import MEASURES
 from coach_model.errors import ParameterError
+from coach_model.modal.modes import reflection_matrix
 from coach_model.response.random import random_response
 from coach_model.studies import (
     COMFORT_VARIABLES,
     DEFLECTIONS,
+    _batched,
     parse_vary,
     study_summary,
     sweep,
@@ -103,6 +105,61 @@ def test_list_with_swept_speed_equals_public_api(coach, list_study, design):
     params = coach.replace(primary_damping=float(point.primary_damping),
                            body_bending_stiffness=float(point.body_bending_stiffness))
     check_case(point, public(params, float(point.speed), track="FRA4"))
+
+
+@pytest.fixture(scope="module")
+def seat_study(coach):
+    """The seat at mid-length (a mirror-symmetric coach: split eigenproblems) and off it (the
+    full eigenproblem), in one chunk of designs."""
+    return sweep(coach, {"seat_position": [12.5, 6.0, 12.5 + 1e-3],
+                         "secondary_damping": [2e4, 6e4, 4e4]}, grid=False, speeds=44.4,
+                 progress=False)
+
+
+@pytest.mark.parametrize("design", [0, 1, 2])
+def test_symmetric_and_asymmetric_designs_equal_public_api(coach, seat_study, design):
+    point = seat_study.isel(design=design)
+    params = coach.replace(seat_position=float(point.seat_position),
+                           secondary_damping=float(point.secondary_damping))
+    check_case(point, public(params, 44.4))
+
+
+@pytest.mark.parametrize("body, seat", [("beam", True), ("lumped", True), ("beam", False)])
+def test_split_eigensystem_is_an_eigensystem_of_the_whole_coach(coach, body, seat):
+    """The mirror-split modal eigensystem, checked against the full problem's equations: K phi =
+    M phi omega^2 with phi^T M phi = I, ascending omega equal to eigh's, and A'' Z = Z diag(lam)
+    for the full scaled modal state matrix A'' = [[0, W], [-W, -phi^T C phi]]."""
+    params = [coach, coach.replace(secondary_stiffness=7e5, primary_damping=2e4),
+              coach.replace(contact_stiffness=None)]
+    for p in params:
+        model = build_model(p, body=body, seat=seat)
+        R = reflection_matrix(model)
+        M, K, C = (X[None] for X in (model.M, model.K, model.C))
+        assert _batched.mirror_symmetric(R, M, K, C)[0]
+        omega, phi, lam, Z = (a[0] for a in _batched.modal_eigensystem(M, K, C, R))
+        np.testing.assert_allclose(omega, np.sqrt(np.linalg.eigvalsh(
+            np.linalg.solve(np.linalg.cholesky(model.M), np.linalg.solve(
+                np.linalg.cholesky(model.M), model.K).T))), rtol=1e-10)
+        np.testing.assert_allclose(phi.T @ model.M @ phi, np.eye(model.n_dof), atol=1e-10)
+        np.testing.assert_allclose(model.K @ phi, model.M @ phi * omega**2,
+                                   atol=1e-9 * np.abs(model.K @ phi).max())
+        n = model.n_dof
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.diag(omega)
+        A[n:, :n] = -np.diag(omega)
+        A[n:, n:] = -(phi.T @ model.C @ phi)
+        np.testing.assert_allclose(A @ Z, Z * lam, atol=1e-9 * np.abs(lam).max())
+        assert np.linalg.cond(Z) < 1e8  # a basis
+        expected = np.linalg.eigvals(A)  # as a multiset (degenerate pairs tie in any order)
+        distance = np.abs(lam[:, None] - expected[None, :])
+        assert np.all(distance.min(axis=1) <= 1e-9 * np.abs(lam))
+        assert np.all(distance.min(axis=0) <= 1e-9 * np.abs(expected))
+
+
+def test_an_off_centre_seat_is_not_mirror_symmetric(coach):
+    model = build_model(coach.replace(seat_position=12.5 + 1e-6))
+    R = reflection_matrix(model)
+    assert not _batched.mirror_symmetric(R, *(X[None] for X in (model.M, model.K, model.C)))[0]
 
 
 def test_frequencies_are_every_mode_ascending(grid_study):

@@ -69,6 +69,148 @@ def undamped(M: NDArray[np.float64], K: NDArray[np.float64]):
     return np.sqrt(w), phi, Li, Kt, Y
 
 
+# --- mirror symmetry: two half-size eigenproblems ------------------------------------------------
+
+#: Largest relative asymmetry ``max|R X R - X| / max|X|`` (X = M, K, C; R the mirror map) with
+#: which a design counts as mirror-symmetric [-]: assembly leaves about 1e-17; an off-centre
+#: seat 1e-6 and more.
+SYMMETRY_TOLERANCE = 1e-13
+
+
+def mirror_bases(R: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Orthonormal bases of the symmetric (+1) and antisymmetric (-1) spaces of a mirror map.
+
+    ``R`` is a signed permutation with ``R @ R = I`` (:func:`coach_model.modal.reflection_matrix`):
+    a DOF mapped onto itself with sign s lies in the s space; a DOF i mapped onto j != i with
+    sign s gives ``(e_i + s e_j) / sqrt 2`` (+1) and ``(e_i - s e_j) / sqrt 2`` (-1).
+
+    Returns ``(U_plus, U_minus)``, shapes (n, n_plus) and (n, n_minus), ``[U_plus, U_minus]``
+    orthogonal.
+    """
+    n = R.shape[0]
+    plus: list[NDArray[np.float64]] = []
+    minus: list[NDArray[np.float64]] = []
+    for i in range(n):
+        j = int(np.flatnonzero(R[:, i])[0])
+        sign = float(R[j, i])
+        e = np.zeros(n)
+        if j == i:
+            e[i] = 1.0
+            (plus if sign > 0.0 else minus).append(e)
+        elif i < j:
+            e[i] = e[j] = math.sqrt(0.5)
+            e[j] *= sign
+            plus.append(e)
+            f = e.copy()
+            f[j] = -e[j]
+            minus.append(f)
+    return np.array(plus).T, np.array(minus).T
+
+
+def mirror_symmetric(R: NDArray[np.float64], *matrices: NDArray[np.float64]
+                     ) -> NDArray[np.bool_]:
+    """Which designs of the stacks commute with the mirror map ``R`` (within
+    :data:`SYMMETRY_TOLERANCE`), shape (n_d,)."""
+    ok = None
+    for X in matrices:
+        mirrored = R @ X @ R
+        size = np.max(np.abs(X), axis=(1, 2))
+        good = np.max(np.abs(mirrored - X), axis=(1, 2)) <= SYMMETRY_TOLERANCE * size
+        ok = good if ok is None else ok & good
+    return ok
+
+
+def modal_eigensystem(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray[np.float64],
+                      R: NDArray[np.float64] | None):
+    """Undamped modes and the scaled modal state eigensystem of a stack of designs.
+
+    ``(omega, phi, lam, Z)`` as :func:`undamped` (``omega``, ``phi``) and
+    :func:`modal_state_eig` on ``Cm = phi^T C phi`` (``lam``, ``Z``) give them. For designs
+    that are mirror-symmetric (:func:`mirror_symmetric`; the preset coach, and any with the
+    seat at mid-length) M, K and C are block-diagonal in the bases of :func:`mirror_bases`, so
+    both eigenproblems split into a symmetric and an antisymmetric one of about half the size:
+    two batched ``eigh`` and two batched ``eig`` of half the order, about a quarter of the
+    work of the full state eigenproblem (the bulk of a sweep's modal cost). The pieces are
+    assembled into the arrays of the full problem (modes in ascending frequency, the modal
+    state rows ``[omega q; dq/dt]`` in that order, each half's eigenvectors as columns, zero
+    outside its half): the same eigenvalues and eigenspaces to rounding. The other designs
+    take the full problem.
+
+    Parameters
+    ----------
+    M, K, C : ndarray, shape (n_d, n, n)
+    R : ndarray, shape (n, n), or None
+        The mirror map of the DOF layout; None: no split.
+
+    Returns
+    -------
+    omega : ndarray, shape (n_d, n)
+        Undamped angular frequencies, ascending [rad/s].
+    phi : ndarray, shape (n_d, n, n)
+        Mass-normalised undamped shapes (columns).
+    lam : ndarray, shape (n_d, 2n), complex
+        Eigenvalues [1/s]; conjugate pairs adjacent, positive imaginary part first.
+    Z : ndarray, shape (n_d, 2n, 2n), complex
+        Right eigenvectors of the scaled modal state matrix (columns).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        Naming the first design (its index in the stack) whose stiffness is not positive
+        definite.
+    """
+    n_d, n, _ = M.shape
+    split = (np.zeros(n_d, dtype=bool) if R is None else mirror_symmetric(R, M, K, C))
+    omega = np.empty((n_d, n))
+    phi = np.empty((n_d, n, n))
+    lam = np.empty((n_d, 2 * n), dtype=complex)
+    Z = np.empty((n_d, 2 * n, 2 * n), dtype=complex)
+    full = np.flatnonzero(~split)
+    if full.size:
+        try:
+            w, shapes, _li, _kt, _y = undamped(M[full], K[full])
+        except np.linalg.LinAlgError:
+            undamped(M, K)  # raises, naming the design by its index in the whole stack
+            raise
+        Cm = np.swapaxes(shapes, 1, 2) @ C[full] @ shapes
+        Cm = 0.5 * (Cm + np.swapaxes(Cm, 1, 2))
+        omega[full], phi[full] = w, shapes
+        lam[full], Z[full] = modal_state_eig(w, Cm)
+    rows = np.flatnonzero(split)
+    if rows.size:
+        assert R is not None
+        halves = []
+        for U in mirror_bases(R):
+            Ut = U.T
+            Mh, Kh, Ch = (Ut @ X[rows] @ U for X in (M, K, C))
+            try:
+                w, local, _li, _kt, _y = undamped(Mh, Kh)
+            except np.linalg.LinAlgError:
+                undamped(M, K)  # raises, naming the design by its index in the whole stack
+                raise
+            Cm = np.swapaxes(local, 1, 2) @ Ch @ local
+            Cm = 0.5 * (Cm + np.swapaxes(Cm, 1, 2))
+            halves.append((w, U @ local, *modal_state_eig(w, Cm)))
+        (w_p, phi_p, lam_p, Z_p), (w_m, phi_m, lam_m, Z_m) = halves
+        n_p = w_p.shape[1]
+        w_all = np.concatenate([w_p, w_m], axis=1)
+        order = np.argsort(w_all, axis=1, kind="stable")  # ascending, the + half first in a tie
+        position = np.argsort(order, axis=1)  # where each half's mode goes
+        omega[rows] = np.take_along_axis(w_all, order, axis=1)
+        phi[rows] = np.take_along_axis(np.concatenate([phi_p, phi_m], axis=2), order[:, None, :],
+                                       axis=2)
+        lam[rows] = np.concatenate([lam_p, lam_m], axis=1)
+        Zs = np.zeros((rows.size, 2 * n, 2 * n), dtype=complex)
+        k = np.arange(rows.size)[:, None, None]
+        for (first, count), Zh in (((0, n_p), Z_p), ((n_p, n - n_p), Z_m)):
+            place = position[:, first:first + count]  # (n_r, count): full mode index
+            state_rows = np.concatenate([place, n + place], axis=1)[:, :, None]
+            columns = (2 * first + np.arange(2 * count))[None, None, :]
+            Zs[k, state_rows, columns] = Zh
+        Z[rows] = Zs
+    return omega, phi, lam, Z
+
+
 # --- first body bending ----------------------------------------------------------------------
 
 def _sampling_matrix(length: float, n_elements: int) -> NDArray[np.float64]:

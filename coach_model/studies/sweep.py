@@ -99,6 +99,7 @@ from .._threads import small_blas
 from ..comfort.ride import MEASURES
 from ..errors import ParameterError
 from ..modal.classify import resolution_cutoff, resolved_bending_order
+from ..modal.modes import reflection_matrix
 from ..model.assembly import CoachModel, build_model
 from ..parameters import PARAMETER_INFO, CoachParameters
 from ..response.outputs import output_set
@@ -537,13 +538,11 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
     K = np.array([models[d].K for d in chunk])
     C = np.array([models[d].C for d in chunk])
     try:
-        omega, phi, _li, _kt, _y = _batched.undamped(M, K)
+        omega, phi, lam, Z = _batched.modal_eigensystem(M, K, C,
+                                                        reflection_matrix(models[chunk[0]]))
     except np.linalg.LinAlgError as exc:
         raise ParameterError("model", str(exc), "designs whose stiffness is positive "
                              "definite") from None
-    Cm = np.swapaxes(phi, 1, 2) @ C @ phi  # Y^T L^-1 C L^-T Y
-    Cm = 0.5 * (Cm + np.swapaxes(Cm, 1, 2))
-    lam, Z = _batched.modal_state_eig(omega, Cm)
     if np.any(lam.real >= 0.0):
         d, k = np.unravel_index(int(np.argmax(lam.real)), lam.shape)
         pole = lam[d, k]
