@@ -74,11 +74,15 @@ each, the same matrices as the public API by construction) and are stacked; the 
 are one batched Cholesky factorisation and one batched ``eigh`` of ``L^-1 K L^-T``, the damped
 ones one batched ``eig`` of the state matrices in scaled undamped modal coordinates
 (``[[0, W], [-W, -Y^T Ct Y]]``: better scaled, fewer QR sweeps, and the pairing's MAC needs no
-product), the quadrature grids of a block of cases one batched evaluation of their point
+product). A mirror-symmetric design (the seat at mid-length, as on the preset) has both
+problems split into a symmetric and an antisymmetric half of about half the order: two
+half-order ``eig`` cost about a quarter of one full one. The quadrature grids of a block of cases one batched evaluation of their point
 integral, the random response a pole-pair expansion evaluated case by case as two real matrix
 products (cache-sized), and the comfort measures products of a whole block's Simpson and
 weighting vectors with the PSDs (:mod:`coach_model.studies._batched`). BLAS is limited to one
-thread inside (the matrices are small). ``benchmarks/bench_sweep.py`` measures it against the
+thread inside (the matrices are small). With more than one CPU the modal parts of the chunks
+of designs run ahead in worker threads while the calling thread computes the responses chunk
+by chunk (the responses' short numpy operations gain nothing from a second thread). ``benchmarks/bench_sweep.py`` measures it against the
 loop over the public API.
 """
 
@@ -144,10 +148,12 @@ _SPEED_UNIT = "m/s"
 #: Designs per chunk of the modal part, and (design, speed) cases per chunk of the response.
 _DESIGN_CHUNK = 50
 _CASE_CHUNK = 16
-#: Cases per call of the spectra (their arrays stay in the cache: measured 2 faster than 4, 16).
-_SPECTRA_CHUNK = 1
-#: Most worker threads over the chunks of designs (numpy's LAPACK, BLAS and ufunc loops release
-#: the GIL; BLAS itself runs single-threaded inside the sweep).
+#: Cases per call of the spectra (their arrays stay in the cache: 2 measured 3 to 7 % faster
+#: than 1, and faster than 4 and 16).
+_SPECTRA_CHUNK = 2
+#: Most threads of a sweep: the modal parts of the chunks run in up to ``_MAX_WORKERS - 1``
+#: worker threads (numpy's LAPACK releases the GIL; BLAS itself runs single-threaded inside the
+#: sweep) while the calling thread computes the responses chunk after chunk (see _compute).
 _MAX_WORKERS = 4
 
 
@@ -498,27 +504,41 @@ def _compute(models: list[CoachModel], plan: _Plan, spectrum: TrackSpectrum,
     workers = min(_workers(), len(chunks))
     bar = _progress(progress, n_designs)
 
-    def run(chunk: list[int]) -> int:
-        _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum,
-                     places, cases_of)
-        return len(chunk)
+    def modal(chunk: list[int]) -> dict[str, Any] | None:
+        return _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, places)
 
+    def respond(chunk: list[int], pole_pairs: dict[str, Any] | None) -> None:
+        if pole_pairs is not None:
+            _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of,
+                            pole_pairs)
+        if bar is not None:
+            bar.update(len(chunk))
+
+    # The modal part of a chunk is a few long batched LAPACK calls, which run in parallel
+    # threads; the response part is many short numpy operations on one case's grid, which
+    # do not (two threads at once contend for the interpreter lock and end slower than one).
+    # So with several workers the modal parts run ahead in worker threads while this thread
+    # computes the responses of the chunks in turn; a modes-only sweep runs its chunks in
+    # all the workers.
     try:
         if workers <= 1:
             for chunk in chunks:
-                done = run(chunk)
-                if bar is not None:
-                    bar.update(done)
+                respond(chunk, modal(chunk))
         else:
             from concurrent.futures import ThreadPoolExecutor, as_completed
 
-            with ThreadPoolExecutor(max_workers=workers) as pool:
-                futures = [pool.submit(run, chunk) for chunk in chunks]
+            response = want_comfort or want_deflections
+            with ThreadPoolExecutor(max_workers=workers - 1 if response else workers) as pool:
+                futures = [pool.submit(modal, chunk) for chunk in chunks]
                 try:
-                    for future in as_completed(futures):
-                        done = future.result()
-                        if bar is not None:
-                            bar.update(done)
+                    if response:
+                        for chunk, future in zip(chunks, futures, strict=True):
+                            respond(chunk, future.result())
+                    else:
+                        for future in as_completed(futures):
+                            future.result()
+                        for chunk in chunks:
+                            respond(chunk, None)
                 except BaseException:
                     for future in futures:
                         future.cancel()
@@ -530,9 +550,10 @@ def _compute(models: list[CoachModel], plan: _Plan, spectrum: TrackSpectrum,
     return out
 
 
-def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum, places,
-                 cases_of) -> None:
-    """Everything for one chunk of designs, written into ``out`` at their rows."""
+def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, places
+                 ) -> dict[str, Any] | None:
+    """The modes of one chunk of designs, written into ``out`` at their rows, and the pole-pair
+    form of their responses (None when no response is asked for)."""
     M = np.array([models[d].M for d in chunk])
     n_dof = M.shape[1]
     K = np.array([models[d].K for d in chunk])
@@ -568,7 +589,7 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
             out["first_bending_found"][rows] = found
             out["first_bending_resolved"][rows] = resolved
     if "comfort" not in chosen and "deflections" not in chosen:
-        return
+        return None
     # outputs: comfort accelerations, then the deflections; weights per geometry
     want_comfort = "comfort" in chosen
     want_deflections = "deflections" in chosen
@@ -600,6 +621,16 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spe
     S, P, coefficients, constant = _batched.pair_expansion(lam, Z, Q, phi, dof_weights, Ku, Cu)
     constant += track_weights
     Cre, Cim = _batched.spectra_matrices(coefficients, constant)
+    return {"lam": lam, "S": S, "P": P, "Cre": Cre, "Cim": Cim, "derivatives": derivatives}
+
+
+def _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of, modal
+                    ) -> None:
+    """The comfort and deflections of one chunk's cases, from its :func:`_modal_chunk`."""
+    lam, S, P, Cre, Cim = (modal[key] for key in ("lam", "S", "P", "Cre", "Cim"))
+    derivatives = modal["derivatives"]
+    want_comfort = "comfort" in chosen
+    want_deflections = "deflections" in chosen
     n_comfort = len(places) if want_comfort else 0
     local = {d: i for i, d in enumerate(chunk)}
     cases = [(c, d) for d in chunk for c in cases_of[d]]
