@@ -72,18 +72,18 @@ Vectorisation
 The matrices of each design come from the public :func:`coach_model.build_model` (about 0.05 ms
 each, the same matrices as the public API by construction) and are stacked; the undamped modes
 are one batched Cholesky factorisation and one batched ``eigh`` of ``L^-1 K L^-T``, the damped
-ones one batched ``eig`` of the state matrices in scaled undamped modal coordinates
-(``[[0, W], [-W, -Y^T Ct Y]]``: better scaled, fewer QR sweeps, and the pairing's MAC needs no
-product). A mirror-symmetric design (the seat at mid-length, as on the preset) has both
-problems split into a symmetric and an antisymmetric half of about half the order: two
-half-order ``eig`` cost about a quarter of one full one. The quadrature grids of a block of cases one batched evaluation of their point
-integral, the random response a pole-pair expansion evaluated case by case as two real matrix
-products (cache-sized), and the comfort measures products of a whole block's Simpson and
-weighting vectors with the PSDs (:mod:`coach_model.studies._batched`). BLAS is limited to one
-thread inside (the matrices are small). With more than one CPU the modal parts of the chunks
-of designs run ahead in worker threads while the calling thread computes the responses chunk
-by chunk (the responses' short numpy operations gain nothing from a second thread). ``benchmarks/bench_sweep.py`` measures it against the
-loop over the public API.
+ones one batched ``eig`` of the state matrices in scaled undamped modal coordinates (``[[0, W],
+[-W, -Y^T Ct Y]]``: better scaled, fewer QR sweeps, and the pairing's MAC needs no product). A
+mirror-symmetric design (the seat at mid-length, as on the preset) has both problems split into
+a symmetric and an antisymmetric half of about half the order: two half-order ``eig`` cost about
+a quarter of one full one. The quadrature grids of a block of cases are one batched evaluation
+of their point integral, the random response a pole-pair expansion evaluated case by case as two
+real matrix products (cache-sized), and the comfort measures products of a whole block's Simpson
+and weighting vectors with the PSDs (:mod:`coach_model.studies._batched`). BLAS is limited to
+one thread inside (the matrices are small). With more than one CPU the modal parts of the chunks
+of designs run ahead in worker threads while the calling thread computes the responses chunk by
+chunk (the responses' short numpy operations gain nothing from a second thread).
+``benchmarks/bench_sweep.py`` measures it against the loop over the public API.
 """
 
 from __future__ import annotations
