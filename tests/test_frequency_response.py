@@ -20,6 +20,7 @@ import pytest
 from coach_model import build_model, damped_modes, presets
 from coach_model.constants import TWO_PI
 from coach_model.errors import ParameterError
+from coach_model.modal.modes import is_mirror_symmetric
 from coach_model.response import output_set
 from coach_model.response._common import phase_factors
 from coach_model.response.frequency import (
@@ -47,6 +48,10 @@ def _models():
         "beam-rigid": build_model(rigid),
         "lumped-elastic": build_model(elastic, body="lumped"),
         "lumped-rigid": build_model(rigid, body="lumped"),
+        # the seat off mid-length: not mirror-symmetric, the unsplit eigenproblem
+        "beam-elastic-seat-off-centre": build_model(elastic.replace(seat_position=7.3)),
+        "lumped-rigid-seat-off-centre": build_model(rigid.replace(seat_position=19.0),
+                                                    body="lumped"),
     }
 
 
@@ -121,10 +126,11 @@ def test_units_names_and_reuse_of_modes(beam_model):
     a = frequency_response(beam_model, f, outputs=OUTPUTS, speed=40.0)
     b = frequency_response(beam_model, f, outputs=output_set(beam_model, OUTPUTS), speed=40.0,
                            modes=modes)
-    # Modes computed inside take the raw eigensystem and one solve, precomputed modes their
+    # Modes computed inside take the raw eigensystem (split into its mirror halves on this
+    # symmetric coach) and one solve, precomputed modes their
     # left eigenvectors: the same sum to rounding, not bit for bit.
     scale = np.max(np.abs(a.values), axis=0)
-    assert np.all(np.max(np.abs(a.values - b.values), axis=0) <= 1e-11 * scale)
+    assert np.all(np.max(np.abs(a.values - b.values), axis=0) <= 1e-10 * scale)
     assert a.names == tuple(OUTPUTS)
     assert a.units[0] == "m/m" and a.units[1] == "(m/s^2)/m" and a.units[6] == "(rad/s)/m"
     force = frequency_response(beam_model, f, outputs=["seat_acceleration"], input="force",
@@ -351,3 +357,12 @@ def test_axle_phase_factors_by_reduced_angles(beam_model, speed):
     # the angle itself is known to eps * angle only: compare at that level
     angle = np.outer(omega, delays)
     assert np.all(np.abs(got - expected) <= 4e-16 * (1.0 + angle))
+
+
+def test_both_eigenproblem_paths_are_exercised():
+    """The symmetric coaches above take the split (mirror halves) path, the others the whole
+    eigenproblem; test_equals_direct_solve checks both against a dense solve."""
+    symmetric = {name: is_mirror_symmetric(model) for name, model in MODELS.items()}
+    assert symmetric["beam-elastic"] and symmetric["lumped-rigid"]
+    assert not symmetric["beam-elastic-seat-off-centre"]
+    assert not symmetric["lumped-rigid-seat-off-centre"]

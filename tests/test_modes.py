@@ -17,7 +17,13 @@ from conftest import (
 
 from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.modal import state_matrix
-from coach_model.modal.modes import state_eigensystem, state_matrix_and_solve
+from coach_model.modal.modes import (
+    is_mirror_symmetric,
+    mirror_bases,
+    reflection_matrix,
+    state_eigensystem,
+    state_matrix_and_solve,
+)
 from coach_model.model import assemble_uniform_beam
 
 
@@ -412,6 +418,30 @@ def test_state_eigensystem_solves_the_equation_of_motion(beam_model, preset_damp
     np.testing.assert_array_equal(lam, preset_damped.eigenvalues)
     assert np.all(lam[real].imag == 0.0)
     assert np.linalg.cond(V) < 1e8  # a complete basis: the responses solve with it
+
+
+@pytest.mark.parametrize("body, seat, rigid", [("beam", True, False), ("lumped", True, True),
+                                                ("beam", False, True)])
+def test_mirror_bases_split_a_symmetric_coach(preset, body, seat, rigid):
+    """[U+, U-] is orthogonal, R U+ = U+ and R U- = -U-; on a symmetric coach M, C, K have no
+    block coupling the two halves, and the halves' eigenvalues together are the coach's."""
+    params = preset.replace(contact_stiffness=None) if rigid else preset
+    model = build_model(params, body=body, seat=seat)
+    R = reflection_matrix(model)
+    plus, minus = mirror_bases(model)
+    U = np.hstack([plus, minus])
+    np.testing.assert_allclose(U.T @ U, np.eye(model.n_dof), atol=1e-15)
+    np.testing.assert_allclose(R @ plus, plus, atol=1e-15)
+    np.testing.assert_allclose(R @ minus, -minus, atol=1e-15)
+    assert is_mirror_symmetric(model)
+    for X in (model.M, model.C, model.K):
+        assert np.abs(plus.T @ X @ minus).max() <= 1e-13 * np.abs(X).max()
+    halves = [scipy.linalg.eigh(U_.T @ model.K @ U_, U_.T @ model.M @ U_, eigvals_only=True)
+              for U_ in (plus, minus)]
+    whole = scipy.linalg.eigh(model.K, model.M, eigvals_only=True)
+    np.testing.assert_allclose(np.sort(np.concatenate(halves)), whole, rtol=1e-9)
+    assert not is_mirror_symmetric(build_model(params.replace(seat_position=3.0), body=body,
+                                               seat=True))
 
 
 def test_damped_mode_bookkeeping(beam_model, preset_damped):

@@ -18,7 +18,7 @@ from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.comfort import ride_comfort
 from coach_model.comfort.ride import MEASURES
 from coach_model.errors import ParameterError
-from coach_model.modal.modes import reflection_matrix
+from coach_model.modal.modes import mirror_bases, reflection_matrix
 from coach_model.response.random import random_response
 from coach_model.studies import (
     COMFORT_VARIABLES,
@@ -136,7 +136,8 @@ def test_split_eigensystem_is_an_eigensystem_of_the_whole_coach(coach, body, sea
         R = reflection_matrix(model)
         M, K, C = (X[None] for X in (model.M, model.K, model.C))
         assert _batched.mirror_symmetric(R, M, K, C)[0]
-        omega, phi, lam, Z = (a[0] for a in _batched.modal_eigensystem(M, K, C, R))
+        omega, phi, lam, Z = (a[0] for a in _batched.modal_eigensystem(M, K, C, R,
+                                                                       mirror_bases(model)))
         np.testing.assert_allclose(omega, np.sqrt(np.linalg.eigvalsh(
             np.linalg.solve(np.linalg.cholesky(model.M), np.linalg.solve(
                 np.linalg.cholesky(model.M), model.K).T))), rtol=1e-10)

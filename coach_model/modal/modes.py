@@ -343,6 +343,77 @@ def _reflection(body: str, nb: int, n_axles: int, seat: bool) -> NDArray[np.floa
     return R
 
 
+#: Largest relative asymmetry ``max|R X R - X| / max|X|`` (X = M, K, C; R the mirror map) with
+#: which a model counts as mirror-symmetric [-]: assembly leaves about 1e-17; an off-centre
+#: seat 1e-6 and more.
+SYMMETRY_TOLERANCE = 1e-13
+
+
+def mirror_bases(model: CoachModel) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Orthonormal bases of the symmetric (+1) and antisymmetric (-1) DOF spaces of the mirror.
+
+    The mirror map ``R`` (:func:`reflection_matrix`) is a signed permutation: a DOF mapped onto
+    itself with sign s lies in the s space; a DOF i mapped onto j != i with sign s gives
+    ``(e_i + s e_j) / sqrt 2`` (+1) and ``(e_i - s e_j) / sqrt 2`` (-1). When the coach is
+    mirror-symmetric (:func:`is_mirror_symmetric`) its M, C and K are block-diagonal in
+    ``[U_plus, U_minus]``, and every eigenproblem splits into two of about half the order.
+
+    Parameters
+    ----------
+    model : CoachModel
+
+    Returns
+    -------
+    U_plus, U_minus : ndarray, shapes (n, n_plus) and (n, n_minus)
+        ``[U_plus, U_minus]`` is orthogonal (read-only).
+    """
+    return _mirror_bases(model.body, model.body_dofs.size, model.axle_dofs.size,
+                         model.seat_dof is not None)
+
+
+@functools.lru_cache(maxsize=64)
+def _mirror_bases(body: str, nb: int, n_axles: int, seat: bool
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    R = _reflection(body, nb, n_axles, seat)
+    n = R.shape[0]
+    plus: list[NDArray[np.float64]] = []
+    minus: list[NDArray[np.float64]] = []
+    for i in range(n):
+        j = int(np.flatnonzero(R[:, i])[0])
+        sign = float(R[j, i])
+        e = np.zeros(n)
+        if j == i:
+            e[i] = 1.0
+            (plus if sign > 0.0 else minus).append(e)
+        elif i < j:
+            e[i] = math.sqrt(0.5)
+            e[j] = sign * math.sqrt(0.5)
+            plus.append(e)
+            f = e.copy()
+            f[j] = -e[j]
+            minus.append(f)
+    bases = (np.array(plus).T, np.array(minus).T)
+    for basis in bases:
+        basis.setflags(write=False)
+    return bases
+
+
+def is_mirror_symmetric(model: CoachModel) -> bool:
+    """Whether M, C and K commute with the mirror map (within :data:`SYMMETRY_TOLERANCE`).
+
+    True for the preset coach and any coach with the seat at mid-length (or none): the
+    suspension, the bogies and the axles are the same fore and aft.
+    """
+    R = reflection_matrix(model)
+    if R.shape[0] != model.n_dof:  # not a DOF layout of build_model's (a hand-made model)
+        return False
+    for X in (model.M, model.C, model.K):
+        size = float(np.max(np.abs(X)))
+        if float(np.max(np.abs(R @ X @ R - X))) > SYMMETRY_TOLERANCE * size:
+            return False
+    return True
+
+
 def _mirror_pair_rotation(mirror: NDArray[np.float64]) -> NDArray[np.float64] | None:
     """Rotation of an M-orthonormal pair into its symmetric and antisymmetric vectors.
 
@@ -496,14 +567,42 @@ def state_matrix_and_solve(model: CoachModel, rhs: NDArray[np.float64]
     solved : ndarray, shape (n, k)
         ``M^-1 rhs``.
     """
-    n = model.n_dof
-    factor = scipy.linalg.cho_factor(model.M, check_finite=False)
-    solved = scipy.linalg.cho_solve(factor, np.hstack([model.K, model.C, rhs]),
-                                    check_finite=False)
+    return state_matrix_of(model.M, model.K, model.C, rhs)
+
+
+def state_matrix_of(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray[np.float64],
+                    rhs: NDArray[np.float64]
+                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`state_matrix_and_solve` for given matrices (e.g. one mirror half of a coach).
+
+    Parameters
+    ----------
+    M, K, C : ndarray, shape (n, n)
+        Mass (symmetric positive definite), stiffness and damping matrices.
+    rhs : ndarray, shape (n, k)
+
+    Returns
+    -------
+    A : ndarray, shape (2n, 2n)
+    solved : ndarray, shape (n, k)
+        ``M^-1 rhs``.
+    """
+    n = M.shape[0]
+    factor = scipy.linalg.cho_factor(M, check_finite=False)
+    solved = scipy.linalg.cho_solve(factor, np.hstack([K, C, rhs]), check_finite=False)
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
     np.negative(solved[:, :2 * n], out=A[n:])
     return A, solved[:, 2 * n:]
+
+
+def real_snapped(eigenvalues: NDArray[np.complex128]
+                 ) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
+    """The eigenvalues with ``|Im| <= 1e-10 |lambda|`` made exactly real (in place), and which."""
+    scale = np.maximum(np.abs(eigenvalues), np.finfo(float).tiny)
+    real = np.abs(eigenvalues.imag) <= 1e-10 * scale
+    eigenvalues[real] = eigenvalues[real].real
+    return eigenvalues, real
 
 
 def state_eigensystem(model: CoachModel, *, state: NDArray[np.float64] | None = None
@@ -533,12 +632,8 @@ def state_eigensystem(model: CoachModel, *, state: NDArray[np.float64] | None = 
     eigenvalues, vectors = np.linalg.eig(state_matrix(model) if state is None else state)
     magnitude = np.abs(eigenvalues)
     order = np.lexsort((-eigenvalues.imag, magnitude))
-    eigenvalues = eigenvalues[order]
-    vectors = vectors[:, order]
-    scale = np.maximum(magnitude[order], np.finfo(float).tiny)
-    real = np.abs(eigenvalues.imag) <= 1e-10 * scale
-    eigenvalues[real] = eigenvalues[real].real
-    return eigenvalues, vectors, real
+    eigenvalues, real = real_snapped(eigenvalues[order])
+    return eigenvalues, vectors[:, order], real
 
 
 def damped_modes(model: CoachModel) -> DampedModes:

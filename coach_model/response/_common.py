@@ -200,18 +200,27 @@ def phase_factors(omega: NDArray[np.float64], delays: NDArray[np.float64]
                   ) -> NDArray[np.complex128]:
     """The axle delay factors ``exp(-j omega tau_i)``, shape (n_freq, 4).
 
-    By a cosine and a sine of the angle reduced to [-pi, pi] in whole turns first (the cosine
-    of a large argument costs several times that of a small one; the reduction in turns,
-    ``f tau - round(f tau)``, is exact to rounding).
+    The angle is reduced to [-pi, pi] in whole turns first (``f tau - round(f tau)``, exact to
+    rounding), then ``exp(-j theta) = (1 - t^2 - 2 j t) / (1 + t^2)`` with ``t = tan(theta / 2)``
+    (numpy's tangent is vectorised, its float64 sine and cosine are not: about a sixth of the
+    time). A zero delay (the leading axle's, or every one, in phase) gives exactly 1.
     """
-    turns = np.multiply.outer(np.asarray(omega, dtype=float) / TWO_PI,
-                              np.asarray(delays, dtype=float))
+    omega = np.asarray(omega, dtype=float)
+    delays = np.asarray(delays, dtype=float)
+    phase = np.empty((omega.size, delays.size), dtype=complex)
+    if not np.any(delays):  # in phase
+        phase.fill(1.0)
+        return phase
+    turns = np.multiply.outer(omega / TWO_PI, delays)
     turns -= np.rint(turns)
-    angle = np.multiply(turns, TWO_PI, out=turns)
-    phase = np.empty(angle.shape, dtype=complex)
-    np.cos(angle, out=phase.real)
-    np.sin(angle, out=phase.imag)
-    np.negative(phase.imag, out=phase.imag)
+    t = np.tan(np.multiply(turns, math.pi, out=turns), out=turns)  # tan(theta / 2)
+    t2 = t * t
+    scale = np.add(1.0, t2)
+    np.reciprocal(scale, out=scale)
+    np.subtract(1.0, t2, out=t2)
+    np.multiply(t2, scale, out=phase.real)  # cos theta
+    np.multiply(t, scale, out=phase.imag)
+    phase.imag *= -2.0  # -sin theta
     return phase
 
 

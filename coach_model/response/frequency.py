@@ -51,7 +51,15 @@ from numpy.typing import ArrayLike, NDArray
 from .._threads import model_dofs, small_blas
 from ..constants import TWO_PI
 from ..errors import ParameterError
-from ..modal.modes import DampedModes, state_eigensystem, state_matrix_and_solve
+from ..modal.modes import (
+    DampedModes,
+    is_mirror_symmetric,
+    mirror_bases,
+    real_snapped,
+    state_eigensystem,
+    state_matrix_and_solve,
+    state_matrix_of,
+)
 from ..model.assembly import CoachModel
 from ..validation import check_bool
 from ._common import (
@@ -339,6 +347,23 @@ def state_expansion(model: CoachModel, outputs: OutputSet, modes: DampedModes | 
         drive_v = np.asarray(model.track_velocity_input)
         track = np.asarray(outputs.track_weights, dtype=float)
     drive = np.hstack([drive_u, drive_v])
+    if modes is None and is_mirror_symmetric(model):
+        # M, C, K block-diagonal in the symmetric and antisymmetric DOF bases: two eigenproblems
+        # of about half the order (a quarter of the work), their poles side by side.
+        poles_, rights, modals = [], [], []
+        for U in mirror_bases(model):
+            half = U.shape[1]
+            state, accel = state_matrix_of(U.T @ model.M @ U, U.T @ model.K @ U,
+                                           U.T @ model.C @ U, U.T @ drive)
+            eigenvalues, vectors = np.linalg.eig(state)
+            poles_.append(real_snapped(eigenvalues)[0])
+            rhs = np.zeros((2 * half, 8), dtype=complex)
+            rhs[half:] = accel
+            modals.append(np.linalg.solve(vectors, rhs))
+            rights.append((outputs.dof_weights @ U) @ vectors[:half])
+        return PoleExpansion(poles=np.concatenate(poles_), right=np.hstack(rights),
+                             input_u=np.vstack(modals)[:, :4], input_v=np.vstack(modals)[:, 4:],
+                             track=track, derivatives=np.asarray(outputs.derivatives))
     if modes is None:
         state, accel = state_matrix_and_solve(model, drive)
         poles, vectors, _ = state_eigensystem(model, state=state)

@@ -21,6 +21,7 @@ from ..comfort.en12299 import WINDOW_S, gaussian_p95_factor
 from ..comfort.ride import simpson_weights
 from ..comfort.sperling import SPECTRAL_FACTOR
 from ..comfort.weightings import WEIGHTINGS
+from ..modal.modes import SYMMETRY_TOLERANCE
 from ..model.elements import hermite_shape_functions
 
 TWO_PI = 2.0 * math.pi
@@ -71,46 +72,10 @@ def undamped(M: NDArray[np.float64], K: NDArray[np.float64]):
 
 # --- mirror symmetry: two half-size eigenproblems ------------------------------------------------
 
-#: Largest relative asymmetry ``max|R X R - X| / max|X|`` (X = M, K, C; R the mirror map) with
-#: which a design counts as mirror-symmetric [-]: assembly leaves about 1e-17; an off-centre
-#: seat 1e-6 and more.
-SYMMETRY_TOLERANCE = 1e-13
-
-
-def mirror_bases(R: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Orthonormal bases of the symmetric (+1) and antisymmetric (-1) spaces of a mirror map.
-
-    ``R`` is a signed permutation with ``R @ R = I`` (:func:`coach_model.modal.reflection_matrix`):
-    a DOF mapped onto itself with sign s lies in the s space; a DOF i mapped onto j != i with
-    sign s gives ``(e_i + s e_j) / sqrt 2`` (+1) and ``(e_i - s e_j) / sqrt 2`` (-1).
-
-    Returns ``(U_plus, U_minus)``, shapes (n, n_plus) and (n, n_minus), ``[U_plus, U_minus]``
-    orthogonal.
-    """
-    n = R.shape[0]
-    plus: list[NDArray[np.float64]] = []
-    minus: list[NDArray[np.float64]] = []
-    for i in range(n):
-        j = int(np.flatnonzero(R[:, i])[0])
-        sign = float(R[j, i])
-        e = np.zeros(n)
-        if j == i:
-            e[i] = 1.0
-            (plus if sign > 0.0 else minus).append(e)
-        elif i < j:
-            e[i] = e[j] = math.sqrt(0.5)
-            e[j] *= sign
-            plus.append(e)
-            f = e.copy()
-            f[j] = -e[j]
-            minus.append(f)
-    return np.array(plus).T, np.array(minus).T
-
-
 def mirror_symmetric(R: NDArray[np.float64], *matrices: NDArray[np.float64]
                      ) -> NDArray[np.bool_]:
     """Which designs of the stacks commute with the mirror map ``R`` (within
-    :data:`SYMMETRY_TOLERANCE`), shape (n_d,)."""
+    :data:`coach_model.modal.modes.SYMMETRY_TOLERANCE`), shape (n_d,)."""
     ok = None
     for X in matrices:
         mirrored = R @ X @ R
@@ -121,26 +86,30 @@ def mirror_symmetric(R: NDArray[np.float64], *matrices: NDArray[np.float64]
 
 
 def modal_eigensystem(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray[np.float64],
-                      R: NDArray[np.float64] | None):
+                      R: NDArray[np.float64] | None,
+                      bases: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None):
     """Undamped modes and the scaled modal state eigensystem of a stack of designs.
 
     ``(omega, phi, lam, Z)`` as :func:`undamped` (``omega``, ``phi``) and
-    :func:`modal_state_eig` on ``Cm = phi^T C phi`` (``lam``, ``Z``) give them. For designs
-    that are mirror-symmetric (:func:`mirror_symmetric`; the preset coach, and any with the
-    seat at mid-length) M, K and C are block-diagonal in the bases of :func:`mirror_bases`, so
-    both eigenproblems split into a symmetric and an antisymmetric one of about half the size:
-    two batched ``eigh`` and two batched ``eig`` of half the order, about a quarter of the
-    work of the full state eigenproblem (the bulk of a sweep's modal cost). The pieces are
-    assembled into the arrays of the full problem (modes in ascending frequency, the modal
-    state rows ``[omega q; dq/dt]`` in that order, each half's eigenvectors as columns, zero
-    outside its half): the same eigenvalues and eigenspaces to rounding. The other designs
-    take the full problem.
+    :func:`modal_state_eig` on ``Cm = phi^T C phi`` (``lam``, ``Z``) give them. For designs that
+    are mirror-symmetric (:func:`mirror_symmetric`; the preset coach, and any with the seat at
+    mid-length) M, K and C are block-diagonal in ``bases``
+    (:func:`coach_model.modal.modes.mirror_bases`), so both eigenproblems split into a symmetric
+    and an antisymmetric one of about half the size: two batched ``eigh`` and two batched
+    ``eig`` of half the order, about a quarter of the work of the full state eigenproblem (the
+    bulk of a sweep's modal cost). The pieces are assembled into the arrays of the full problem
+    (modes in ascending frequency, the modal state rows ``[omega q; dq/dt]`` in that order, each
+    half's eigenvectors as columns, zero outside its half): the same eigenvalues and eigenspaces
+    to rounding. The other designs take the full problem.
 
     Parameters
     ----------
     M, K, C : ndarray, shape (n_d, n, n)
     R : ndarray, shape (n, n), or None
         The mirror map of the DOF layout; None: no split.
+    bases : tuple of ndarray, optional
+        Its symmetric and antisymmetric bases (:func:`coach_model.modal.modes.mirror_bases`);
+        required with ``R``.
 
     Returns
     -------
@@ -178,9 +147,9 @@ def modal_eigensystem(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray
         lam[full], Z[full] = modal_state_eig(w, Cm)
     rows = np.flatnonzero(split)
     if rows.size:
-        assert R is not None
+        assert bases is not None
         halves = []
-        for U in mirror_bases(R):
+        for U in bases:
             Ut = U.T
             Mh, Kh, Ch = (Ut @ X[rows] @ U for X in (M, K, C))
             try:

@@ -103,7 +103,7 @@ from .._threads import small_blas
 from ..comfort.ride import MEASURES
 from ..errors import ParameterError
 from ..modal.classify import resolution_cutoff, resolved_bending_order
-from ..modal.modes import reflection_matrix
+from ..modal.modes import mirror_bases, reflection_matrix
 from ..model.assembly import CoachModel, build_model
 from ..parameters import PARAMETER_INFO, CoachParameters
 from ..response.outputs import output_set
@@ -559,8 +559,9 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, pla
     K = np.array([models[d].K for d in chunk])
     C = np.array([models[d].C for d in chunk])
     try:
-        omega, phi, lam, Z = _batched.modal_eigensystem(M, K, C,
-                                                        reflection_matrix(models[chunk[0]]))
+        first = models[chunk[0]]
+        omega, phi, lam, Z = _batched.modal_eigensystem(M, K, C, reflection_matrix(first),
+                                                        mirror_bases(first))
     except np.linalg.LinAlgError as exc:
         raise ParameterError("model", str(exc), "designs whose stiffness is positive "
                              "definite") from None
