@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -849,6 +850,13 @@ def quadrature_grids(poles: NDArray[np.complex128], low: float, high: float,
     list of tuple
         ``(omega, xi, rho)`` per case, as :func:`quadrature_grid`.
     """
+    return grids_from_tables(grid_tables(poles, low, high, longest_delay, with_density))
+
+
+def grid_tables(poles: NDArray[np.complex128], low: float, high: float,
+                longest_delay: NDArray[np.float64], with_density: bool) -> dict[str, Any]:
+    """The first half of :func:`quadrature_grids`: the tables of ``G`` (a few long whole-block
+    array operations, which can run in another thread); :func:`grids_from_tables` finishes."""
     n_c = poles.shape[0]
     keep = (poles.imag > 0.0) & (poles.real < 0.0)
     counts = keep.sum(axis=1)
@@ -882,7 +890,25 @@ def quadrature_grids(poles: NDArray[np.complex128], low: float, high: float,
         np.arctan(x, out=x)
         G = (x @ np.full((m, 1), _PEAK_POINTS / math.pi))[:, :, 0]
         G += log_weight * np.log(padded) + uniform[:, None] * padded
-        ones = np.full(m, _PEAK_POINTS / math.pi)
+        tables = {"rows": rows, "sizes": sizes, "padded": padded, "G": G, "centres": centres,
+                  "widths": widths, "inverse": inverse, "uniform": uniform}
+    else:
+        tables = {"rows": rows}
+    return {"out": out, "low": low, "high": high, "with_density": with_density,
+            "log_weight": _LOG_POINTS / math.log(high / low), **tables}
+
+
+def grids_from_tables(tables: dict[str, Any]) -> list[tuple]:
+    """The second half of :func:`quadrature_grids`: each case's grid from :func:`grid_tables`."""
+    out = list(tables["out"])
+    rows = tables["rows"]
+    if rows.size:
+        low, high, with_density = tables["low"], tables["high"], tables["with_density"]
+        log_weight = tables["log_weight"]
+        sizes, padded, G = tables["sizes"], tables["padded"], tables["G"]
+        centres, widths, inverse = tables["centres"], tables["widths"], tables["inverse"]
+        uniform = tables["uniform"]
+        ones = np.full(centres.shape[1], _PEAK_POINTS / math.pi)
         for k, c in enumerate(rows):
             size = int(sizes[k])
             t, g = padded[k, :size], G[k, :size]  # low, the table in the band, high

@@ -505,12 +505,12 @@ def _compute(models: list[CoachModel], plan: _Plan, spectrum: TrackSpectrum,
     bar = _progress(progress, n_designs)
 
     def modal(chunk: list[int]) -> dict[str, Any] | None:
-        return _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, places)
+        return _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum,
+                            places, cases_of)
 
     def respond(chunk: list[int], pole_pairs: dict[str, Any] | None) -> None:
         if pole_pairs is not None:
-            _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of,
-                            pole_pairs)
+            _response_chunk(chosen, out, spectrum, places, pole_pairs)
         if bar is not None:
             bar.update(len(chunk))
 
@@ -550,8 +550,8 @@ def _compute(models: list[CoachModel], plan: _Plan, spectrum: TrackSpectrum,
     return out
 
 
-def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, places
-                 ) -> dict[str, Any] | None:
+def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, spectrum, places,
+                 cases_of) -> dict[str, Any] | None:
     """The modes of one chunk of designs, written into ``out`` at their rows, and the pole-pair
     form of their responses (None when no response is asked for)."""
     M = np.array([models[d].M for d in chunk])
@@ -622,19 +622,11 @@ def _modal_chunk(models, chunk, groups, body, n_elements, chosen, out, plan, pla
     S, P, coefficients, constant = _batched.pair_expansion(lam, Z, Q, phi, dof_weights, Ku, Cu)
     constant += track_weights
     Cre, Cim = _batched.spectra_matrices(coefficients, constant)
-    return {"lam": lam, "S": S, "P": P, "Cre": Cre, "Cim": Cim, "derivatives": derivatives}
-
-
-def _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of, modal
-                    ) -> None:
-    """The comfort and deflections of one chunk's cases, from its :func:`_modal_chunk`."""
-    lam, S, P, Cre, Cim = (modal[key] for key in ("lam", "S", "P", "Cre", "Cim"))
-    derivatives = modal["derivatives"]
-    want_comfort = "comfort" in chosen
-    want_deflections = "deflections" in chosen
-    n_comfort = len(places) if want_comfort else 0
+    # The tables of the quadrature grids (a few long array operations per block of cases,
+    # mostly outside the GIL) are made here too; the calling thread finishes the grids.
     local = {d: i for i, d in enumerate(chunk)}
     cases = [(c, d) for d in chunk for c in cases_of[d]]
+    blocks = []
     for start in range(0, len(cases), _CASE_CHUNK):
         block = cases[start:start + _CASE_CHUNK]
         index = np.array([local[d] for _, d in block])
@@ -643,22 +635,40 @@ def _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of
         for k, (_c, d) in enumerate(block):
             axles = np.asarray(models[d].axle_positions)
             delays[k] = (axles - axles[0]) / speeds[k]
-        grids: list[Any] = [None] * len(block)
+        tables = []
         for v in np.unique(speeds):  # one batched grid computation per band
             same = np.flatnonzero(speeds == v)
             low, high = _band(spectrum, float(v))
-            found = _batched.quadrature_grids(lam[index[same]], _batched.TWO_PI * low,
-                                              _batched.TWO_PI * high, delays[same].max(axis=1),
-                                              with_density=want_deflections)
-            for k, grid in zip(same, found, strict=True):
+            tables.append((same, _batched.grid_tables(
+                lam[index[same]], _batched.TWO_PI * low, _batched.TWO_PI * high,
+                delays[same].max(axis=1), with_density=want_deflections)))
+        blocks.append({"targets": [c for c, _ in block], "index": index, "speeds": speeds,
+                       "delays": delays, "tables": tables})
+    return {"S": S, "P": P, "Cre": Cre, "Cim": Cim, "derivatives": derivatives,
+            "blocks": blocks}
+
+
+def _response_chunk(chosen, out, spectrum, places, modal) -> None:
+    """The comfort and deflections of one chunk's cases, from its :func:`_modal_chunk`."""
+    S, P, Cre, Cim = (modal[key] for key in ("S", "P", "Cre", "Cim"))
+    derivatives = modal["derivatives"]
+    want_comfort = "comfort" in chosen
+    want_deflections = "deflections" in chosen
+    n_comfort = len(places) if want_comfort else 0
+    for case_block in modal["blocks"]:
+        index, speeds, delays, targets = (case_block[key] for key in
+                                          ("index", "speeds", "delays", "targets"))
+        grids: list[Any] = [None] * len(targets)
+        for same, tables in case_block["tables"]:
+            for k, grid in zip(same, _batched.grids_from_tables(tables), strict=True):
                 grids[k] = grid
         sizes = np.array([g[0].size for g in grids])
-        omega_pad = np.empty((len(block), int(sizes.max())))
+        omega_pad = np.empty((len(targets), int(sizes.max())))
         for k, g in enumerate(grids):
             omega_pad[k, :sizes[k]] = g[0]
             omega_pad[k, sizes[k]:] = g[0][-1]  # padding: the last frequency again
-        psd = np.empty((len(block), Cre.shape[1] // 4, omega_pad.shape[1]))
-        for k in range(0, len(block), _SPECTRA_CHUNK):  # cache-sized pieces
+        psd = np.empty((len(targets), Cre.shape[1] // 4, omega_pad.shape[1]))
+        for k in range(0, len(targets), _SPECTRA_CHUNK):  # cache-sized pieces
             part = slice(k, k + _SPECTRA_CHUNK)
             i = index[part]
             psd[part] = _batched.block_spectra(omega_pad[part], S[i], P[i], Cre[i], Cim[i],
@@ -667,7 +677,6 @@ def _response_chunk(models, chunk, chosen, out, plan, spectrum, places, cases_of
             same = speeds == v
             psd[same] *= np.asarray(spectrum.temporal_psd(omega_pad[same], speed=float(v)),
                                     dtype=float)[:, None, :]
-        targets = [c for c, _ in block]
         if want_comfort:
             psd_hz = _batched.TWO_PI * psd[:, :n_comfort]
             values = _batched.block_comfort(omega_pad / _batched.TWO_PI, sizes, psd_hz)
