@@ -10,8 +10,9 @@ over the public API for the same designs and results (``CoachParameters.replace`
 with ``damping_ratios`` and ``undamped_pairs``, ``ride_comfort`` with the smallest profile,
 ``profile_points=2``). Also shown: the sweep with the deflections too. Interleaved rounds,
 medians; the environment as it is (nothing pinned by this script; the sweep limits BLAS to one
-thread inside and runs its chunks of designs on a thread per CPU, up to 4); ``--no-pinned`` skips
-the labelled pinned column. The agreement of the two (largest relative difference over a few
+thread inside, and with two or more CPUs solves the chunks' eigenproblems in worker threads
+while the calling thread evaluates the responses); ``--no-pinned`` skips the labelled pinned
+column. The agreement of the two (largest relative difference over a few
 designs) is printed.
 
 Run: ``python benchmarks/bench_sweep.py [--no-pinned] [--rounds N]``

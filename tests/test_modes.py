@@ -597,3 +597,15 @@ def test_localised_basis_does_not_depend_on_the_solver_basis():
     a = _localised(basis, 12)
     b = _localised(mixed, 12)
     np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12)
+
+
+def test_importing_the_package_does_not_import_scipy_sparse():
+    """scipy.sparse (about 0.1 s) is imported when modes are first named, not by the import."""
+    import subprocess
+    import sys
+
+    code = ("import sys, coach_model, coach_model.modal; "
+            "print('scipy.sparse' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"

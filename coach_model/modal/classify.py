@@ -45,7 +45,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse
 from numpy.typing import NDArray
 
 from ..model.assembly import CoachModel
@@ -223,6 +222,7 @@ def mass_product(model: CoachModel, shapes: NDArray) -> NDArray:
     ndarray, shape (n_dof, n_modes)
         ``M @ shapes`` [kg DOF units, per the DOF pairing].
     """
+    import scipy.sparse  # lazy: about 0.1 s to import, not needed to import the package
     M = scipy.sparse.csr_array(model.M)
     if np.iscomplexobj(shapes):
         return M @ shapes.real + 1j * (M @ shapes.imag)
@@ -287,6 +287,7 @@ def _body_samples(model: CoachModel, body: NDArray[np.float64]) -> NDArray[np.fl
     rows = np.repeat(np.arange(n * k), 4)
     cols = (2 * element[:, None] + np.arange(4)).ravel()
     data = np.tile(H, (n, 1)).ravel()
+    import scipy.sparse  # lazy: about 0.1 s to import, not needed to import the package
     B = scipy.sparse.csr_array((data, (rows, cols)), shape=(n * k, body.shape[0]))
     return np.vstack([B @ body, body[-2:-1]])
 
@@ -419,6 +420,7 @@ def classify_modes(model: CoachModel, shapes: NDArray[np.float64],
     shapes = np.asarray(shapes, dtype=float)
     n_modes = shapes.shape[1]
     if angular_frequencies is None:
+        import scipy.sparse  # lazy: about 0.1 s to import, not needed to import the package
         quotient = (np.einsum("im,im->m", shapes, scipy.sparse.csr_array(model.K) @ shapes)
                     / np.einsum("im,im->m", shapes, mass_product(model, shapes)))
         omega = np.sqrt(np.maximum(quotient, 0.0))
