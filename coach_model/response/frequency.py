@@ -361,9 +361,10 @@ def state_expansion(model: CoachModel, outputs: OutputSet, modes: DampedModes | 
             rhs[half:] = accel
             modals.append(np.linalg.solve(vectors, rhs))
             rights.append((outputs.dof_weights @ U) @ vectors[:half])
+        modal = np.vstack(modals)
         return PoleExpansion(poles=np.concatenate(poles_), right=np.hstack(rights),
-                             input_u=np.vstack(modals)[:, :4], input_v=np.vstack(modals)[:, 4:],
-                             track=track, derivatives=np.asarray(outputs.derivatives))
+                             input_u=modal[:, :4], input_v=modal[:, 4:], track=track,
+                             derivatives=np.asarray(outputs.derivatives))
     if modes is None:
         state, accel = state_matrix_and_solve(model, drive)
         poles, vectors, _ = state_eigensystem(model, state=state)
