@@ -18,7 +18,7 @@ from coach_model import build_model, damped_modes, presets, undamped_modes
 from coach_model.comfort import ride_comfort
 from coach_model.comfort.ride import MEASURES
 from coach_model.errors import ParameterError
-from coach_model.modal.modes import mirror_bases, reflection_matrix
+from coach_model.modal.modes import mirror_bases, mirror_symmetric, reflection_matrix
 from coach_model.response.random import random_response
 from coach_model.studies import (
     COMFORT_VARIABLES,
@@ -135,7 +135,7 @@ def test_split_eigensystem_is_an_eigensystem_of_the_whole_coach(coach, body, sea
         model = build_model(p, body=body, seat=seat)
         R = reflection_matrix(model)
         M, K, C = (X[None] for X in (model.M, model.K, model.C))
-        assert _batched.mirror_symmetric(R, M, K, C)[0]
+        assert mirror_symmetric(R, M, K, C)[0]
         omega, phi, lam, Z = (a[0] for a in _batched.modal_eigensystem(M, K, C, R,
                                                                        mirror_bases(model)))
         np.testing.assert_allclose(omega, np.sqrt(np.linalg.eigvalsh(
@@ -160,7 +160,7 @@ def test_split_eigensystem_is_an_eigensystem_of_the_whole_coach(coach, body, sea
 def test_an_off_centre_seat_is_not_mirror_symmetric(coach):
     model = build_model(coach.replace(seat_position=12.5 + 1e-6))
     R = reflection_matrix(model)
-    assert not _batched.mirror_symmetric(R, *(X[None] for X in (model.M, model.K, model.C)))[0]
+    assert not mirror_symmetric(R, *(X[None] for X in (model.M, model.K, model.C)))[0]
 
 
 def test_frequencies_are_every_mode_ascending(grid_study):

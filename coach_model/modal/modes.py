@@ -398,8 +398,32 @@ def _mirror_bases(body: str, nb: int, n_axles: int, seat: bool
     return bases
 
 
+def mirror_symmetric(R: NDArray[np.float64], *matrices: NDArray[np.float64]
+                     ) -> NDArray[np.bool_]:
+    """Which matrices of stacks commute with the mirror map ``R``, within
+    :data:`SYMMETRY_TOLERANCE`: ``max|R X R - X| <= tol max|X|`` for every X given.
+
+    Parameters
+    ----------
+    R : ndarray, shape (n, n)
+        :func:`reflection_matrix`.
+    *matrices : ndarray, shape (n_d, n, n)
+        Stacks (e.g. the M, C and K of n_d designs).
+
+    Returns
+    -------
+    ndarray of bool, shape (n_d,)
+    """
+    ok = None
+    for X in matrices:
+        size = np.max(np.abs(X), axis=(1, 2))
+        good = np.max(np.abs(R @ X @ R - X), axis=(1, 2)) <= SYMMETRY_TOLERANCE * size
+        ok = good if ok is None else ok & good
+    return ok
+
+
 def is_mirror_symmetric(model: CoachModel) -> bool:
-    """Whether M, C and K commute with the mirror map (within :data:`SYMMETRY_TOLERANCE`).
+    """Whether M, C and K commute with the mirror map (:func:`mirror_symmetric`).
 
     True for the preset coach and any coach with the seat at mid-length (or none): the
     suspension, the bogies and the axles are the same fore and aft.
@@ -407,11 +431,7 @@ def is_mirror_symmetric(model: CoachModel) -> bool:
     R = reflection_matrix(model)
     if R.shape[0] != model.n_dof:  # not a DOF layout of build_model's (a hand-made model)
         return False
-    for X in (model.M, model.C, model.K):
-        size = float(np.max(np.abs(X)))
-        if float(np.max(np.abs(R @ X @ R - X))) > SYMMETRY_TOLERANCE * size:
-            return False
-    return True
+    return bool(mirror_symmetric(R, *(X[None] for X in (model.M, model.C, model.K)))[0])
 
 
 def _mirror_pair_rotation(mirror: NDArray[np.float64]) -> NDArray[np.float64] | None:

@@ -22,7 +22,7 @@ from ..comfort.en12299 import WINDOW_S, gaussian_p95_factor
 from ..comfort.ride import simpson_weights
 from ..comfort.sperling import SPECTRAL_FACTOR
 from ..comfort.weightings import WEIGHTINGS
-from ..modal.modes import SYMMETRY_TOLERANCE
+from ..modal.modes import mirror_symmetric
 from ..model.elements import hermite_shape_functions
 
 TWO_PI = 2.0 * math.pi
@@ -73,19 +73,6 @@ def undamped(M: NDArray[np.float64], K: NDArray[np.float64]):
 
 # --- mirror symmetry: two half-size eigenproblems ------------------------------------------------
 
-def mirror_symmetric(R: NDArray[np.float64], *matrices: NDArray[np.float64]
-                     ) -> NDArray[np.bool_]:
-    """Which designs of the stacks commute with the mirror map ``R`` (within
-    :data:`coach_model.modal.modes.SYMMETRY_TOLERANCE`), shape (n_d,)."""
-    ok = None
-    for X in matrices:
-        mirrored = R @ X @ R
-        size = np.max(np.abs(X), axis=(1, 2))
-        good = np.max(np.abs(mirrored - X), axis=(1, 2)) <= SYMMETRY_TOLERANCE * size
-        ok = good if ok is None else ok & good
-    return ok
-
-
 def modal_eigensystem(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray[np.float64],
                       R: NDArray[np.float64] | None,
                       bases: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None):
@@ -93,8 +80,8 @@ def modal_eigensystem(M: NDArray[np.float64], K: NDArray[np.float64], C: NDArray
 
     ``(omega, phi, lam, Z)`` as :func:`undamped` (``omega``, ``phi``) and
     :func:`modal_state_eig` on ``Cm = phi^T C phi`` (``lam``, ``Z``) give them. For designs that
-    are mirror-symmetric (:func:`mirror_symmetric`; the preset coach, and any with the seat at
-    mid-length) M, K and C are block-diagonal in ``bases``
+    are mirror-symmetric (:func:`coach_model.modal.modes.mirror_symmetric`; the preset coach,
+    and any with the seat at mid-length) M, K and C are block-diagonal in ``bases``
     (:func:`coach_model.modal.modes.mirror_bases`), so both eigenproblems split into a symmetric
     and an antisymmetric one of about half the size: two batched ``eigh`` and two batched
     ``eig`` of half the order, about a quarter of the work of the full state eigenproblem (the
